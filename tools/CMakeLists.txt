@@ -1,0 +1,10 @@
+# tools: the herd CLI, the one place that wires the modules together
+file(GLOB HERD_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(herd ${HERD_TOOLS_SOURCES})
+target_include_directories(herd PRIVATE ${CMAKE_SOURCE_DIR})
+foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl)
+  if(TARGET ${lib})
+    target_link_libraries(herd PRIVATE ${lib})
+  endif()
+endforeach()
+target_link_libraries(herd PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt yaml-cpp PNG::PNG mujoco::mujoco)

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Herd's one entry point: installs what is missing (Debian 12), builds when sources changed, runs herd.
+#   tools/herd.sh <subcommand> [args]   run build/release/tools/herd <subcommand> [args]
+#   tools/herd.sh test [ctest args]     build and run the whole suite with ctest
+# Environment: HERD_BUILD_DIR (default build/release), HERD_CMAKE_ARGS (extra configure flags).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${HERD_BUILD_DIR:-$root/build/release}"
+
+# Debian packages the build, the tests and the plots need
+packages=(build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
+  libsundials-dev libmujoco-dev libqhull-dev libgtest-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev python3-matplotlib)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "herd.sh: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  # --no-install-recommends: SUNDIALS alone would otherwise pull in far more than ~140 packages
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+}
+
+build_herd() {
+  if [ ! -f "$build/build.ninja" ]; then
+    # shellcheck disable=SC2086
+    cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${HERD_CMAKE_ARGS:-} >&2
+  fi
+  cmake --build "$build" --parallel "$(nproc)" >&2
+}
+
+cmd="${1:-}"
+if [ -z "$cmd" ]; then
+  echo "usage: tools/herd.sh <subcommand> [args] | tools/herd.sh test [ctest args]" >&2
+  exit 2
+fi
+shift
+
+install_missing
+build_herd
+
+case "$cmd" in
+  test)
+    cd "$build"
+    exec ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 "$@"
+    ;;
+  *)
+    exec "$build/tools/herd" "$cmd" "$@"
+    ;;
+esac
