@@ -16,10 +16,25 @@ endfunction()
 # the include rule of README "Modules and the include rule"
 add_test(NAME include_rule COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake)
 
-foreach(module sim robot terrain curriculum rl tools)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
-    add_subdirectory(${module})
+# every tests/<module>/**/<name>_test.cpp is one executable, named <module>_<path>_<name>;
+# tests may use every module (and MuJoCo, the reference)
+set(HERD_TEST_LIBS mujoco::mujoco nlohmann_json::nlohmann_json fmt::fmt yaml-cpp PNG::PNG herd_eigen)
+foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl)
+  if(TARGET ${lib})
+    list(APPEND HERD_TEST_LIBS ${lib})
   endif()
+endforeach()
+foreach(module sim robot terrain curriculum rl tools)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
+  foreach(src ${srcs})
+    file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${src}")
+    string(REGEX REPLACE "_test\\.cpp$" "" name "${rel}")
+    string(REPLACE "/" "_" name "${name}")
+    herd_test(NAME ${name} SOURCES ${src} LIBS ${HERD_TEST_LIBS})
+    if(TARGET herd)
+      add_dependencies(${name} herd)  # tests of the CLI run the built herd (HERD_BIN)
+    endif()
+  endforeach()
 endforeach()
 
 # the checker must reject a tree with a planted violation
