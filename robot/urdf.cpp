@@ -1,0 +1,462 @@
+#include "robot/urdf.h"
+
+#include <console_bridge/console.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "robot/xml_scan.h"
+
+namespace robot {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// what the scan knows about the file: joints in file order, links with their element lines
+struct Scan {
+  struct Joint {
+    std::string name, type, parent, child;
+    int line = 0;
+  };
+  struct Link {
+    int line = 0, inertial_line = 0;
+    std::vector<int> collision_lines;
+  };
+  std::vector<Joint> joints;
+  std::map<std::string, Link> links;
+};
+
+// console_bridge -> a string: urdfdom reports its parse errors through it, never to stderr here
+class Capture : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    if (!text_.empty()) text_ += "; ";
+    text_ += text;
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+// console_bridge's handler is process-global: one urdfdom parse at a time
+std::mutex& parse_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::string& messages) {
+  std::lock_guard<std::mutex> lock(parse_mutex());
+  Capture capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr m;
+  try {
+    m = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    messages = e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!capture.text().empty()) messages += (messages.empty() ? "" : "; ") + capture.text();
+  return m;
+}
+
+// "joint 'x'" / "link 'y'": the top-level element an element belongs to
+std::string owner(const std::vector<XmlElement>& els, int i) {
+  while (i >= 0 && els[i].depth > 1) i = els[i].parent;
+  if (i < 0 || els[i].depth != 1) return "<robot>";
+  const std::string* n = els[i].attr("name");
+  return els[i].tag + " '" + (n ? *n : std::string()) + "'";
+}
+
+// NaN or Inf in any numeric attribute, found before urdfdom so the message can name the element
+void check_numbers(const std::vector<XmlElement>& els, const std::string& src) {
+  static const std::set<std::string> numeric_tags = {"origin", "mass", "inertia", "box", "cylinder",
+                                                     "sphere", "axis", "limit", "dynamics", "mesh",
+                                                     "safety_controller", "calibration", "mimic"};
+  for (size_t i = 0; i < els.size(); ++i) {
+    const XmlElement& e = els[i];
+    if (!numeric_tags.count(e.tag)) continue;
+    for (const auto& [aname, value] : e.attrs) {
+      if (aname == "name" || aname == "filename" || aname == "joint") continue;
+      std::istringstream tokens(value);
+      std::string tok;
+      while (tokens >> tok) {
+        char* end = nullptr;
+        double v = std::strtod(tok.c_str(), &end);
+        if (end != tok.c_str() && *end == '\0' && !std::isfinite(v))
+          throw UrdfError(src + ":" + std::to_string(e.line) + ": <" + e.tag + "> of " +
+                          owner(els, static_cast<int>(i)) + ": " + aname + "=\"" + value +
+                          "\" is not a finite number");
+      }
+    }
+  }
+}
+
+Scan scan_structure(const std::vector<XmlElement>& els) {
+  Scan s;
+  for (size_t i = 0; i < els.size(); ++i) {
+    const XmlElement& e = els[i];
+    if (e.depth == 1 && e.tag == "joint") {
+      Scan::Joint j;
+      j.line = e.line;
+      if (auto n = e.attr("name")) j.name = *n;
+      if (auto t = e.attr("type")) j.type = *t;
+      s.joints.push_back(j);
+    } else if (e.depth == 1 && e.tag == "link") {
+      if (auto n = e.attr("name")) s.links[*n].line = e.line;
+    } else if (e.depth == 2 && els[e.parent].tag == "joint" && (e.tag == "parent" || e.tag == "child")) {
+      const std::string* l = e.attr("link");
+      if (l && !s.joints.empty()) (e.tag == "parent" ? s.joints.back().parent : s.joints.back().child) = *l;
+    } else if (e.depth == 2 && els[e.parent].tag == "link") {
+      const std::string* n = els[e.parent].attr("name");
+      if (!n) continue;
+      if (e.tag == "inertial") s.links[*n].inertial_line = e.line;
+      if (e.tag == "collision") s.links[*n].collision_lines.push_back(e.line);
+    }
+  }
+  return s;
+}
+
+// a tree: every link at most one parent joint, no cycle (urdfdom lets a second parent overwrite the first)
+void check_tree(const Scan& s, const std::string& src) {
+  std::map<std::string, const Scan::Joint*> parent_joint;
+  for (const auto& j : s.joints) {
+    std::string at = src + ":" + std::to_string(j.line) + ": joint '" + j.name + "'";
+    if (j.parent.empty() || j.child.empty()) continue;  // urdfdom reports it
+    if (j.parent == j.child)
+      throw UrdfError(at + ": kinematic loop: link '" + j.child + "' is its own parent");
+    auto it = parent_joint.find(j.child);
+    if (it != parent_joint.end())
+      throw UrdfError(at + ": link '" + j.child + "' has two parents (joint '" + it->second->name +
+                      "' at line " + std::to_string(it->second->line) + " and this one): a kinematic loop");
+    parent_joint[j.child] = &j;
+  }
+  // walk up from every link; more steps than joints means a cycle
+  for (const auto& [link, j0] : parent_joint) {
+    std::string l = link;
+    std::string path = l;
+    for (size_t steps = 0; parent_joint.count(l); ++steps) {
+      l = parent_joint.at(l)->parent;
+      path += " <- " + l;
+      if (steps > s.joints.size())
+        throw UrdfError(src + ":" + std::to_string(j0->line) + ": joint '" + j0->name +
+                        "': kinematic loop through links " + path.substr(0, 300));
+    }
+  }
+}
+
+Isometry3d to_iso(const urdf::Pose& p) {
+  Isometry3d x = Isometry3d::Identity();
+  x.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).toRotationMatrix();
+  x.translation() = Vector3d(p.position.x, p.position.y, p.position.z);
+  return x;
+}
+
+void check_finite_pose(const urdf::Pose& p, const std::string& at) {
+  double v[7] = {p.position.x, p.position.y, p.position.z, p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w};
+  for (double d : v)
+    if (!std::isfinite(d)) throw UrdfError(at + ": <origin> is not finite");
+}
+
+sim::Vec3d vec3(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+sim::Mat3d mat3(const Matrix3d& m) {
+  return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
+}
+
+// one link lumped into a moving body: its pose in the body frame
+struct Lumped {
+  urdf::LinkConstSharedPtr link;
+  int body = 0;
+  Isometry3d x_body_link = Isometry3d::Identity();
+};
+
+}  // namespace
+
+sim::Model load_urdf_string(const std::string& xml, const std::string& src,
+                            const std::vector<std::string>& freeze) {
+  // the scan: file order, line numbers, NaN/Inf and tree checks before urdfdom sees the text
+  std::vector<XmlElement> els;
+  std::string scan_error;
+  const bool scanned = scan_xml(xml, els, scan_error);
+  Scan scan;
+  if (scanned) {
+    check_numbers(els, src);
+    scan = scan_structure(els);
+    check_tree(scan, src);
+  }
+  std::string messages;
+  urdf::ModelInterfaceSharedPtr u = parse_with_urdfdom(xml, messages);
+  if (!u) {
+    if (messages.empty()) messages = "urdfdom rejected the file";
+    if (!scanned) messages += " (" + scan_error + ")";
+    throw UrdfError(src + ": malformed URDF: " + messages);
+  }
+  if (!scanned) throw UrdfError(src + ": cannot follow the XML structure: " + scan_error);
+
+  auto link_at = [&](const std::string& l) {
+    auto it = scan.links.find(l);
+    return src + ":" + std::to_string(it == scan.links.end() ? 0 : it->second.line) + ": link '" + l + "'";
+  };
+  std::map<std::string, const Scan::Joint*> joint_by_name;
+  for (const auto& j : scan.joints) joint_by_name[j.name] = &j;
+  auto joint_at = [&](const std::string& j) {
+    auto it = joint_by_name.find(j);
+    return src + ":" + std::to_string(it == joint_by_name.end() ? 0 : it->second->line) + ": joint '" + j + "'";
+  };
+
+  std::set<std::string> frozen;
+  for (const auto& f : freeze) {
+    if (!u->joints_.count(f)) throw UrdfError(src + ": frozen joint '" + f + "' does not exist in the URDF");
+    frozen.insert(f);
+  }
+
+  // joints: supported types, finite numbers, unit axes, ordered limits
+  for (const auto& [name, j] : u->joints_) {
+    const std::string at = joint_at(name);
+    check_finite_pose(j->parent_to_joint_origin_transform, at);
+    if (j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR || j->type == urdf::Joint::UNKNOWN) {
+      auto it = joint_by_name.find(name);
+      throw UrdfError(at + ": unsupported joint type '" + (it != joint_by_name.end() ? it->second->type : "?") +
+                      "' inside the tree (Herd takes revolute, continuous, prismatic, fixed)");
+    }
+    if (j->type == urdf::Joint::FIXED) continue;
+    Vector3d a(j->axis.x, j->axis.y, j->axis.z);
+    if (!a.allFinite()) throw UrdfError(at + ": <axis> is not finite");
+    if (a.norm() < 1e-12)
+      throw UrdfError(at + ": zero joint axis xyz=\"" + num(a.x()) + " " + num(a.y()) + " " + num(a.z()) + "\"");
+    if (j->limits) {
+      const auto& l = *j->limits;
+      for (double v : {l.lower, l.upper, l.effort, l.velocity})
+        if (!std::isfinite(v)) throw UrdfError(at + ": <limit> is not finite");
+      if (j->type != urdf::Joint::CONTINUOUS && l.lower > l.upper)
+        throw UrdfError(at + ": <limit> lower=" + num(l.lower) + " is above upper=" + num(l.upper));
+      if (l.effort < 0 || l.velocity < 0)
+        throw UrdfError(at + ": <limit> effort=" + num(l.effort) + " velocity=" + num(l.velocity) + " must not be negative");
+    }
+    if (j->dynamics && !(std::isfinite(j->dynamics->damping) && std::isfinite(j->dynamics->friction)))
+      throw UrdfError(at + ": <dynamics> is not finite");
+  }
+
+  // links: finite inertials, non-negative mass, positive semi-definite inertia, primitive collisions
+  double total = 0.0;
+  for (const auto& [name, l] : u->links_) {
+    if (l->inertial) {
+      const auto& in = *l->inertial;
+      const std::string at = link_at(name) + ": <inertial>";
+      check_finite_pose(in.origin, at);
+      for (double v : {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+        if (!std::isfinite(v)) throw UrdfError(at + " is not finite");
+      if (in.mass < 0) throw UrdfError(at + ": negative mass " + num(in.mass));
+      Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
+      double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().cwiseAbs().maxCoeff();
+      if (lo < -1e-12 * std::max(hi, 1.0))
+        throw UrdfError(at + ": inertia is not positive semi-definite (smallest eigenvalue " + num(lo) + ")");
+      total += in.mass;
+    }
+    const auto& lines = scan.links[name].collision_lines;
+    for (size_t c = 0; c < l->collision_array.size(); ++c) {
+      const auto& col = *l->collision_array[c];
+      const std::string at = src + ":" + std::to_string(c < lines.size() ? lines[c] : scan.links[name].line) +
+                             ": link '" + name + "' <collision> " + std::to_string(c);
+      check_finite_pose(col.origin, at);
+      if (!col.geometry) throw UrdfError(at + ": no geometry");
+      auto positive = [&](double v, const char* what) {
+        if (!(std::isfinite(v) && v > 0)) throw UrdfError(at + ": " + what + "=" + num(v) + " must be positive");
+      };
+      switch (col.geometry->type) {
+        case urdf::Geometry::SPHERE:
+          positive(static_cast<const urdf::Sphere&>(*col.geometry).radius, "sphere radius");
+          break;
+        case urdf::Geometry::BOX: {
+          const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
+          positive(d.x, "box size x");
+          positive(d.y, "box size y");
+          positive(d.z, "box size z");
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
+          positive(cy.radius, "cylinder radius");
+          positive(cy.length, "cylinder length");
+          break;
+        }
+        default:
+          throw UrdfError(at + ": unsupported collision geometry 'mesh' (Herd takes sphere, box, cylinder)");
+      }
+    }
+  }
+  if (!(total > 0)) throw UrdfError(src + ": total mass " + num(total) + " kg is not positive");
+
+  // children in file order
+  std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children;
+  for (const auto& j : scan.joints) {
+    auto it = u->joints_.find(j.name);
+    if (it != u->joints_.end()) children[it->second->parent_link_name].push_back(it->second);
+  }
+
+  // depth first from the root: a moving joint starts a body, a fixed or frozen one lumps
+  sim::Model m;
+  m.name = u->getName();
+  m.source = src;
+  std::vector<Lumped> lumped;
+  std::vector<urdf::JointConstSharedPtr> body_joint;
+  std::set<std::string> seen;
+  auto visit = [&](auto&& self, urdf::LinkConstSharedPtr link, int body, const Isometry3d& x) -> void {
+    if (!seen.insert(link->name).second) throw UrdfError(link_at(link->name) + ": reached twice (kinematic loop)");
+    lumped.push_back({link, body, x});
+    for (const auto& j : children[link->name]) {
+      urdf::LinkConstSharedPtr child = u->getLink(j->child_link_name);
+      if (!child) throw UrdfError(joint_at(j->name) + ": child link '" + j->child_link_name + "' not found");
+      Isometry3d xj = x * to_iso(j->parent_to_joint_origin_transform);
+      if (j->type == urdf::Joint::FIXED || frozen.count(j->name)) {
+        self(self, child, body, xj);
+        continue;
+      }
+      const int b = m.nbody++;
+      body_joint.push_back(j);
+      m.body_name.push_back(child->name);
+      m.body_parent.push_back(body);
+      m.body_pos.push_back(vec3(xj.translation()));
+      m.body_rot.push_back(mat3(xj.linear()));
+      self(self, child, b, Isometry3d::Identity());
+    }
+  };
+  urdf::LinkConstSharedPtr root = u->getRoot();
+  m.nbody = 1;
+  m.body_name.push_back(root->name);
+  m.body_parent.push_back(-1);
+  m.body_pos.push_back({0, 0, 0});
+  m.body_rot.push_back(mat3(Matrix3d::Identity()));
+  body_joint.push_back(nullptr);
+  visit(visit, root, 0, Isometry3d::Identity());
+  if (seen.size() != u->links_.size())
+    for (const auto& [name, l] : u->links_)
+      if (!seen.count(name)) throw UrdfError(link_at(name) + ": not reachable from the root link (kinematic loop)");
+
+  // mass properties per body, two passes: centre of mass, then rotated inertias about it
+  m.body_mass.assign(m.nbody, 0.0);
+  std::vector<Vector3d> first(m.nbody, Vector3d::Zero());
+  std::vector<Matrix3d> inertia(m.nbody, Matrix3d::Zero());
+  for (const auto& lp : lumped) {
+    if (!lp.link->inertial) continue;
+    const auto& in = *lp.link->inertial;
+    m.body_mass[lp.body] += in.mass;
+    first[lp.body] += in.mass * (lp.x_body_link * to_iso(in.origin)).translation();
+  }
+  m.body_com.resize(m.nbody);
+  for (int b = 0; b < m.nbody; ++b) {
+    if (!(m.body_mass[b] > 0))
+      throw UrdfError(link_at(m.body_name[b]) + ": moving body with lumped mass " + num(m.body_mass[b]) +
+                      " kg (its inertia is not positive definite)");
+    m.body_com[b] = vec3(first[b] / m.body_mass[b]);
+  }
+  for (const auto& lp : lumped) {
+    if (!lp.link->inertial) continue;
+    const auto& in = *lp.link->inertial;
+    Isometry3d xi = lp.x_body_link * to_iso(in.origin);
+    Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const auto& c = m.body_com[lp.body];
+    Vector3d d = xi.translation() - Vector3d(c[0], c[1], c[2]);
+    // I_B = R I R^T + m (|d|^2 E - d d^T)   (rotation, then the parallel-axis theorem)
+    inertia[lp.body] += xi.linear() * I * xi.linear().transpose() +
+                        in.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+  }
+  m.body_inertia.resize(m.nbody);
+  for (int b = 0; b < m.nbody; ++b) {
+    Matrix3d I = 0.5 * (inertia[b] + inertia[b].transpose());
+    Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
+    Vector3d ev = es.eigenvalues();  // ascending
+    if (!(ev[0] > 1e-12 * std::max(ev[2], 1e-300)))
+      throw UrdfError(link_at(m.body_name[b]) + ": lumped inertia of the moving body is not positive definite "
+                      "(principal moments " + num(ev[0]) + ", " + num(ev[1]) + ", " + num(ev[2]) + ")");
+    if (ev[0] + ev[1] < ev[2] * (1 - 1e-9))
+      throw UrdfError(link_at(m.body_name[b]) + ": lumped principal moments " + num(ev[0]) + ", " + num(ev[1]) +
+                      ", " + num(ev[2]) + " violate the triangle inequality A + B >= C");
+    m.body_inertia[b] = mat3(I);
+  }
+
+  // joints: joint j moves body j + 1
+  m.njnt = m.nbody - 1;
+  for (int b = 1; b < m.nbody; ++b) {
+    const auto& j = *body_joint[b];
+    Vector3d a = Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
+    m.jnt_name.push_back(j.name);
+    m.jnt_type.push_back(j.type == urdf::Joint::PRISMATIC ? sim::JointType::Prismatic : sim::JointType::Revolute);
+    m.jnt_axis.push_back(vec3(a));
+    const bool limited = j.type != urdf::Joint::CONTINUOUS;
+    m.jnt_limited.push_back(limited);
+    m.jnt_lower.push_back(limited && j.limits ? j.limits->lower : 0.0);
+    m.jnt_upper.push_back(limited && j.limits ? j.limits->upper : 0.0);
+    m.jnt_effort.push_back(j.limits ? j.limits->effort : 0.0);
+    m.jnt_velocity.push_back(j.limits ? j.limits->velocity : 0.0);
+    m.jnt_damping.push_back(j.dynamics ? j.dynamics->damping : 0.0);
+  }
+  m.nq = 7 + m.njnt;
+  m.nv = 6 + m.njnt;
+
+  // collision primitives, body by body, each body's links in visit order
+  for (int b = 0; b < m.nbody; ++b) {
+    for (const auto& lp : lumped) {
+      if (lp.body != b) continue;
+      for (size_t c = 0; c < lp.link->collision_array.size(); ++c) {
+        const auto& col = *lp.link->collision_array[c];
+        Isometry3d xg = lp.x_body_link * to_iso(col.origin);
+        m.geom_name.push_back(!col.name.empty() ? col.name : lp.link->name + "/" + std::to_string(c));
+        m.geom_body.push_back(b);
+        m.geom_pos.push_back(vec3(xg.translation()));
+        m.geom_rot.push_back(mat3(xg.linear()));
+        switch (col.geometry->type) {
+          case urdf::Geometry::SPHERE:
+            m.geom_type.push_back(sim::GeomType::Sphere);
+            m.geom_size.push_back({static_cast<const urdf::Sphere&>(*col.geometry).radius, 0.0, 0.0});
+            break;
+          case urdf::Geometry::BOX: {
+            const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
+            m.geom_type.push_back(sim::GeomType::Box);
+            m.geom_size.push_back({0.5 * d.x, 0.5 * d.y, 0.5 * d.z});
+            break;
+          }
+          default: {
+            const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
+            m.geom_type.push_back(sim::GeomType::Cylinder);
+            m.geom_size.push_back({cy.radius, 0.5 * cy.length, 0.0});
+            break;
+          }
+        }
+      }
+    }
+  }
+  m.ngeom = static_cast<int>(m.geom_name.size());
+  return m;
+}
+
+sim::Model load_urdf(const std::string& path, const std::vector<std::string>& freeze) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw UrdfError(path + ": cannot open the URDF file");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw UrdfError(path + ": cannot read the URDF file");
+  return load_urdf_string(ss.str(), path, freeze);
+}
+
+}  // namespace robot
