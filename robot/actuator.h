@@ -1,0 +1,40 @@
+// The ANYdrive as a DC motor (IsaacLab's DCMotor): a PD law, then a torque-speed limit (SPEC §1).
+#pragma once
+#include <algorithm>
+
+namespace robot {
+
+struct DcMotorParams {
+  double kp = 80.0;           // stiffness, N m / rad
+  double kd = 2.0;            // damping, N m s / rad
+  double saturation = 120.0;  // stall torque of the torque-speed line, N m
+  double effort = 80.0;       // continuous effort limit, N m
+  double vmax = 7.5;          // speed at which the line reaches zero torque, rad/s
+};
+
+// tau = kp (q* - q) - kd qdot, clipped to [tau_min(qdot), tau_max(qdot)] with
+//   tau_max = clip(sat (1 - qdot / vmax), 0, effort),  tau_min = clip(sat (-1 - qdot / vmax), -effort, 0)
+// (IsaacLab, isaaclab/actuators/actuator_pd.py, DCMotor._clip_effort). Branch-free over S: min and
+// max are found by overload, so a SIMD lane type with its own min/max plugs in.
+template <class S>
+inline S dc_motor_torque(const DcMotorParams& p, const S& q_target, const S& q, const S& qdot) {
+  using std::max;
+  using std::min;
+  const S zero(0), one(1), sat(p.saturation), eff(p.effort), vmax(p.vmax);
+  const S tau = S(p.kp) * (q_target - q) - S(p.kd) * qdot;
+  const S ratio = qdot / vmax;
+  const S tau_max = min(max(sat * (one - ratio), zero), eff);
+  const S tau_min = min(max(sat * (-one - ratio), -eff), zero);
+  return min(max(tau, tau_min), tau_max);
+}
+
+// n joints at once: tau[i] = dc_motor_torque(p, q_target[i], q[i], qdot[i])
+template <class S>
+void dc_motor_torques(const DcMotorParams& p, int n, const S* q_target, const S* q, const S* qdot, S* tau);
+
+extern template void dc_motor_torques<double>(const DcMotorParams&, int, const double*, const double*,
+                                              const double*, double*);
+extern template void dc_motor_torques<float>(const DcMotorParams&, int, const float*, const float*,
+                                             const float*, float*);
+
+}  // namespace robot
