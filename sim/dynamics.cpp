@@ -28,7 +28,8 @@ Workspace<S>::Workspace(const Model& m)
       IA(m.nbody),
       D(m.nbody),
       u(m.nbody),
-      M(static_cast<size_t>(m.nv) * m.nv) {}
+      M(static_cast<size_t>(m.nv) * m.nv),
+      qacc(m.nv) {}
 
 template <class S>
 void rnea(const Model& m, Workspace<S>& ws, const S* q, const S* v, const S* qacc, S* tau) {

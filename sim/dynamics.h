@@ -60,6 +60,7 @@ struct Workspace {
   std::vector<SpatialMat<S>> IA;   // articulated-body inertias (nbody)
   std::vector<S> D, u;             // ABA's S^T U and tau - S^T p^A (nbody)
   std::vector<S> M;                // nv x nv scratch for the convenience solves
+  std::vector<S> qacc;             // nv scratch for the integrators
 };
 
 // RNEA (Featherstone 2008, Table 5.1; floating base as in ch. 9): tau (nv) from q, v, qacc;

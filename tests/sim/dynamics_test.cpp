@@ -160,3 +160,84 @@ TEST(Dynamics, RejectsBadInput) {
 }
 
 }  // namespace
+
+namespace {
+
+// a planar double pendulum on the base (rotations about y; links hang along -z)
+Model double_pendulum(double m1, double m2, double l1, double lc1, double lc2, double I1, double I2) {
+  Model m = sim::test::empty_model(3);
+  m.body_parent = {-1, 0, 1};
+  m.body_pos = {{0, 0, 0}, {0, 0, 0}, {0, 0, -l1}};
+  m.body_mass = {5.0, m1, m2};
+  m.body_com = {{0, 0, 0}, {0, 0, -lc1}, {0, 0, -lc2}};
+  m.body_inertia = {{{1, 0, 0, 0, 1, 0, 0, 0, 1}}, {{0.3, 0, 0, 0, I1, 0, 0, 0, 0.2}}, {{0.1, 0, 0, 0, I2, 0, 0, 0, 0.4}}};
+  m.jnt_axis = {{0, 1, 0}, {0, 1, 0}};
+  m.gravity = {0, 0, -9.81};
+  return m;
+}
+
+// with the base held still (zero base velocity and acceleration) RNEA gives the textbook double
+// pendulum: M(q) qdd + C(q, qd) qd + g(q) with
+//   M11 = m1 lc1^2 + I1 + m2 (l1^2 + lc2^2 + 2 l1 lc2 c2) + I2, M12 = m2 (lc2^2 + l1 lc2 c2) + I2,
+//   M22 = m2 lc2^2 + I2, h = m2 l1 lc2 s2: C qd = (-h (2 qd1 qd2 + qd2^2), h qd1^2),
+//   g = ((m1 lc1 + m2 l1) g s1 + m2 lc2 g s12, m2 lc2 g s12)
+TEST(Dynamics, DoublePendulumAnalytic) {
+  const double m1 = 1.3, m2 = 0.7, l1 = 0.9, lc1 = 0.4, lc2 = 0.35, I1 = 0.05, I2 = 0.03, g = 9.81;
+  Model m = double_pendulum(m1, m2, l1, lc1, lc2, I1, I2);
+  const double t1 = 0.7, t2 = -1.1, w1 = 1.5, w2 = -0.8, a1 = 0.3, a2 = 2.0;
+  std::vector<double> q{0.2, 0.1, 0.4, 1, 0, 0, 0, t1, t2};
+  std::vector<double> v{0, 0, 0, 0, 0, 0, w1, w2};
+  std::vector<double> qacc{0, 0, 0, 0, 0, 0, a1, a2};
+  auto tau = sim::inverse_dynamics(m, q, v, qacc);
+  double c2 = std::cos(t2), s2 = std::sin(t2), s1 = std::sin(t1), s12 = std::sin(t1 + t2);
+  double M11 = m1 * lc1 * lc1 + I1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2) + I2;
+  double M12 = m2 * (lc2 * lc2 + l1 * lc2 * c2) + I2, M22 = m2 * lc2 * lc2 + I2;
+  double h = m2 * l1 * lc2 * s2;
+  double g1 = (m1 * lc1 + m2 * l1) * g * s1 + m2 * lc2 * g * s12, g2 = m2 * lc2 * g * s12;
+  EXPECT_NEAR(tau[6], M11 * a1 + M12 * a2 - h * (2 * w1 * w2 + w2 * w2) + g1, 1e-12);
+  EXPECT_NEAR(tau[7], M12 * a1 + M22 * a2 + h * w1 * w1 + g2, 1e-12);
+  auto M = sim::mass_matrix(m, q);
+  EXPECT_NEAR(M[6 * 8 + 6], M11, 1e-13);
+  EXPECT_NEAR(M[6 * 8 + 7], M12, 1e-13);
+  EXPECT_NEAR(M[7 * 8 + 7], M22, 1e-13);
+}
+
+// a free body with its centre of mass at the origin: the origin accelerates at g + F / m in the world
+// frame whatever the rotation (this is where the omega x v term of the free joint enters), and the
+// body-frame angular acceleration is Euler's I^-1 (n - omega x I omega)
+TEST(Dynamics, FreeBodyAnalytic) {
+  Model m = sim::test::empty_model(1);
+  m.body_mass = {2.5};
+  m.body_inertia = {{0.2, 0, 0, 0, 0.5, 0, 0, 0, 0.7}};
+  std::vector<double> q{0.1, 0.2, 0.3, std::cos(0.4), std::sin(0.4) * 0.6, 0.0, std::sin(0.4) * 0.8};
+  std::vector<double> v{1.0, -2.0, 0.5, 3.0, -1.0, 2.0};
+  std::vector<double> tau{1.0, 2.0, -3.0, 0.1, -0.2, 0.3};
+  auto qacc = sim::forward_dynamics(m, q, v, tau);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(qacc[i], m.gravity[i] + tau[i] / 2.5, 1e-13) << i;
+  double I[3] = {0.2, 0.5, 0.7}, w[3] = {v[3], v[4], v[5]};
+  double Iw[3] = {I[0] * w[0], I[1] * w[1], I[2] * w[2]};
+  double wxIw[3] = {w[1] * Iw[2] - w[2] * Iw[1], w[2] * Iw[0] - w[0] * Iw[2], w[0] * Iw[1] - w[1] * Iw[0]};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(qacc[3 + i], (tau[3 + i] - wxIw[i]) / I[i], 1e-12) << i;
+}
+
+// the float instantiation agrees with double to float precision
+TEST(Dynamics, FloatAgreesWithDouble) {
+  Model m = sim::test::anymal_shaped(3);
+  auto s = sim::test::random_state(m, 12, 2.0, 5.0);
+  std::vector<float> q(s.q.begin(), s.q.end()), v(s.v.begin(), s.v.end()), tau(s.tau.begin(), s.tau.end());
+  sim::Workspace<float> wf(m);
+  std::vector<float> qacc(m.nv), tau_back(m.nv), M(m.nv * m.nv);
+  sim::aba(m, wf, q.data(), v.data(), tau.data(), qacc.data());
+  sim::rnea(m, wf, q.data(), v.data(), qacc.data(), tau_back.data());
+  sim::crba(m, wf, q.data(), M.data());
+  auto qacc_d = sim::forward_dynamics(m, s.q, s.v, s.tau);
+  auto M_d = sim::mass_matrix(m, s.q);
+  double scale = max_abs(qacc_d);
+  for (int i = 0; i < m.nv; ++i) {
+    EXPECT_NEAR(qacc[i], qacc_d[i], 1e-4 * scale) << i;
+    EXPECT_NEAR(tau_back[i], s.tau[i], 1e-4 * max_abs(s.tau)) << i;
+  }
+  for (int i = 0; i < m.nv * m.nv; ++i) EXPECT_NEAR(M[i], M_d[i], 1e-5 * max_abs(M_d)) << i;
+}
+
+}  // namespace

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -71,7 +72,11 @@ inline Model empty_model(int nbody) {
   m.body_mass.assign(nbody, 1.0);
   m.body_com.assign(nbody, {0, 0, 0});
   m.body_inertia.assign(nbody, {1, 0, 0, 0, 1, 0, 0, 0, 1});
-  for (int i = 0; i < nbody; ++i) m.body_name[i] = "b" + std::to_string(i);
+  char name[32];
+  for (int i = 0; i < nbody; ++i) {
+    std::snprintf(name, sizeof(name), "b%d", i);
+    m.body_name[i] = name;
+  }
   m.jnt_name.resize(m.njnt);
   m.jnt_type.assign(m.njnt, JointType::Revolute);
   m.jnt_axis.assign(m.njnt, {0, 0, 1});
@@ -81,7 +86,10 @@ inline Model empty_model(int nbody) {
   m.jnt_effort.assign(m.njnt, 0.0);
   m.jnt_velocity.assign(m.njnt, 0.0);
   m.jnt_damping.assign(m.njnt, 0.0);
-  for (int j = 0; j < m.njnt; ++j) m.jnt_name[j] = "j" + std::to_string(j);
+  for (int j = 0; j < m.njnt; ++j) {
+    std::snprintf(name, sizeof(name), "j%d", j);
+    m.jnt_name[j] = name;
+  }
   return m;
 }
 
@@ -202,8 +210,12 @@ inline std::string to_mjcf(const Model& m) {
 // the Model compiled by MuJoCo (through a temporary MJCF file); nullptr and err on failure
 inline mjModel* load_mujoco(const Model& m, char* err, int err_size) {
   static int counter = 0;
-  auto path = std::filesystem::temp_directory_path() /
-              ("herd_sim_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".xml");
+  std::string name = "herd_sim_test_";
+  name += std::to_string(::getpid());
+  name += "_";
+  name += std::to_string(counter++);
+  name += ".xml";
+  auto path = std::filesystem::temp_directory_path() / name;
   {
     std::ofstream f(path);
     f << to_mjcf(m);
