@@ -237,6 +237,8 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
                       "' inside the tree (Herd takes revolute, continuous, prismatic, fixed)");
     }
     if (j->type == urdf::Joint::FIXED) continue;
+    if (j->mimic)
+      throw UrdfError(at + ": <mimic> of joint '" + j->mimic->joint_name + "' is not supported (every joint is independent)");
     Vector3d a(j->axis.x, j->axis.y, j->axis.z);
     if (!a.allFinite()) throw UrdfError(at + ": <axis> is not finite");
     if (a.norm() < 1e-12)

@@ -1,10 +1,14 @@
 #include "robot/anymal_d.h"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "robot/urdf.h"
@@ -67,7 +71,95 @@ void expect_same_model(const sim::Model& a, const sim::Model& b, double tol) {
   }
 }
 
+// MuJoCo's own URDF import as an independent oracle of the lumping: `text` gets a free root joint,
+// fused static bodies, no visuals, and no inertia invented from geoms (the upstream base link has
+// collision shapes but no <inertial>: MuJoCo's default would give it 51.7 kg of "geom density" mass)
+void expect_matches_mujoco(const sim::Model& m, std::string text, const std::string& tag, bool fused) {
+  const std::string robot_tag = "<robot name=\"" + m.name + "\">";
+  size_t at = text.find(robot_tag);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + robot_tag.size(),
+              "<mujoco><compiler discardvisual=\"true\" fusestatic=\"true\" balanceinertia=\"false\" "
+              "inertiafromgeom=\"false\"/></mujoco><link name=\"world\"/><joint name=\"root\" type=\"floating\">"
+              "<parent link=\"world\"/><child link=\"" + m.body_name[0] + "\"/></joint>");
+  const std::string path = std::string(HERD_BINARY_DIR) + "/anymal_d_test_mujoco_" + tag + ".urdf";
+  std::ofstream(path) << text;
+  char err[1000] = "";
+  std::unique_ptr<mjModel, void (*)(mjModel*)> mj(mj_loadXML(path.c_str(), nullptr, err, sizeof err), mj_deleteModel);
+  std::remove(path.c_str());
+  ASSERT_TRUE(mj) << err;
+  ASSERT_EQ(mj->nbody, m.nbody + 1);  // MuJoCo's world is body 0
+  ASSERT_EQ(mj->ngeom, m.ngeom);
+  for (int b = 0; b < m.nbody; ++b) {
+    const int k = b + 1;
+    const std::string n = "body " + m.body_name[b];
+    EXPECT_EQ(mj_id2name(mj.get(), mjOBJ_BODY, k), m.body_name[b]);
+    EXPECT_EQ(mj->body_parentid[k], m.body_parent[b] + 1) << n;
+    EXPECT_NEAR(mj->body_mass[k], m.body_mass[b], 1e-9) << n;
+    expect_near(mj->body_ipos + 3 * k, m.body_com[b].data(), 3, 1e-9, n + " com");
+    // principal moments to 1e-10 (1e-6 of the trace where MuJoCo fused links: it sums them through
+    // their principal axes); the full tensor R diag(I) R^T to 1e-6 of its trace, because MuJoCo's
+    // 3x3 eigen solver gives the principal axes (body_iquat) to about 1e-6 rad
+    Eigen::Matrix3d H = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m.body_inertia[b].data());
+    Eigen::Vector3d herd_moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(H).eigenvalues();
+    Eigen::Vector3d mj_moments(mj->body_inertia + 3 * k);
+    std::sort(mj_moments.data(), mj_moments.data() + 3);
+    expect_near(mj_moments.data(), herd_moments.data(), 3, fused ? 1e-6 * H.trace() : 1e-10, n + " principal moments");
+    double R[9], I[9] = {0};
+    mju_quat2Mat(R, mj->body_iquat + 4 * k);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 3; ++a) I[3 * i + j] += R[3 * i + a] * mj->body_inertia[3 * k + a] * R[3 * j + a];
+    expect_near(I, m.body_inertia[b].data(), 9, 1e-6 * H.trace(), n + " inertia");
+    if (b == 0) continue;
+    expect_near(mj->body_pos + 3 * k, m.body_pos[b].data(), 3, 1e-9, n + " pos");
+    mju_quat2Mat(R, mj->body_quat + 4 * k);
+    expect_near(R, m.body_rot[b].data(), 9, 1e-9, n + " rot");
+    const int jnt = mj->body_jntadr[k];
+    ASSERT_GE(jnt, 0) << n;
+    EXPECT_EQ(mj_id2name(mj.get(), mjOBJ_JOINT, jnt), m.jnt_name[b - 1]);
+    expect_near(mj->jnt_axis + 3 * jnt, m.jnt_axis[b - 1].data(), 3, 1e-12, n + " axis");
+    EXPECT_NEAR(mj->jnt_range[2 * jnt], m.jnt_lower[b - 1], 1e-12) << n;
+    EXPECT_NEAR(mj->jnt_range[2 * jnt + 1], m.jnt_upper[b - 1], 1e-12) << n;
+  }
+  // each Herd primitive is a MuJoCo geom on the same body, at the same place, of the same shape
+  const int mj_type[3] = {mjGEOM_SPHERE, mjGEOM_BOX, mjGEOM_CYLINDER};
+  for (int g = 0; g < m.ngeom; ++g) {
+    int found = -1;
+    for (int h = 0; h < mj->ngeom && found < 0; ++h) {
+      if (mj->geom_bodyid[h] != m.geom_body[g] + 1 || mj->geom_type[h] != mj_type[int(m.geom_type[g])]) continue;
+      double d = 0;
+      for (int a = 0; a < 3; ++a) d += std::abs(mj->geom_pos[3 * h + a] - m.geom_pos[g][a]);
+      if (d < 1e-9) found = h;
+    }
+    ASSERT_GE(found, 0) << "geom " << m.geom_name[g] << " has no MuJoCo counterpart";
+    const int nsize = m.geom_type[g] == sim::GeomType::Sphere ? 1 : m.geom_type[g] == sim::GeomType::Box ? 3 : 2;
+    expect_near(mj->geom_size + 3 * found, m.geom_size[g].data(), nsize, 1e-12, "geom " + m.geom_name[g] + " size");
+    double R[9];
+    mju_quat2Mat(R, mj->geom_quat + 4 * found);
+    expect_near(R, m.geom_rot[g].data(), 9, 1e-9, "geom " + m.geom_name[g] + " rot");
+  }
+}
+
 }  // namespace
+
+// MuJoCo imports Herd's file as the same bodies, joints and shapes
+TEST(AnymalD, ShippedMatchesMujocoImport) {
+  expect_matches_mujoco(robot::load_anymal_d(), read(robot::anymal_d_urdf_path()), "shipped", false);
+}
+
+// MuJoCo's import of the upstream file, payload joints made fixed, lumps it as Herd does
+TEST(AnymalD, UpstreamLumpingMatchesMujoco) {
+  if (!std::filesystem::exists(kUpstream)) GTEST_SKIP() << kUpstream << " absent: MuJoCo comparison skipped";
+  std::string text = read(kUpstream);
+  for (const auto& j : robot::anymal_d_frozen_joints()) {
+    const std::string from = "<joint name=\"" + j + "\" type=\"revolute\">";
+    size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << j;
+    text.replace(at, from.size(), "<joint name=\"" + j + "\" type=\"fixed\">");
+  }
+  expect_matches_mujoco(robot::load_urdf(kUpstream, robot::anymal_d_frozen_joints()), text, "upstream", true);
+}
 
 // the shipped description: 13 bodies, 18 DoF, 57.028 kg, the leg joints in URDF order
 TEST(AnymalD, ShippedDescription) {

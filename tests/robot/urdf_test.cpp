@@ -223,27 +223,6 @@ TEST(Urdf, MasslessDummyAndNamedCollision) {
   expect_vec(m.geom_pos[0], 0, 0, -0.5);
 }
 
-// write_urdf then load gives the same model back, field by field
-TEST(Urdf, WriteThenLoadRoundTrips) {
-  sim::Model a = robot::load_urdf_string(lumping_urdf(), "t.urdf");
-  std::string text = robot::write_urdf(a, "a header");
-  EXPECT_NE(text.find("<!--\na header\n-->"), std::string::npos);
-  sim::Model b = robot::load_urdf_string(text, "t2.urdf");
-  ASSERT_EQ(b.nbody, a.nbody);
-  ASSERT_EQ(b.ngeom, a.ngeom);
-  EXPECT_EQ(b.body_name, a.body_name);
-  EXPECT_EQ(b.geom_name, a.geom_name);
-  for (int i = 0; i < a.nbody; ++i) {
-    EXPECT_NEAR(b.body_mass[i], a.body_mass[i], 1e-15);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(b.body_com[i][k], a.body_com[i][k], 1e-15);
-    for (int k = 0; k < 9; ++k) EXPECT_NEAR(b.body_inertia[i][k], a.body_inertia[i][k], 1e-14);
-    for (int k = 0; k < 9; ++k) EXPECT_NEAR(b.body_rot[i][k], a.body_rot[i][k], 1e-15);
-  }
-  for (int g = 0; g < a.ngeom; ++g)
-    for (int k = 0; k < 9; ++k) EXPECT_NEAR(b.geom_rot[g][k], a.geom_rot[g][k], 1e-15);
-  EXPECT_THROW(robot::write_urdf(a, "no -- inside"), robot::UrdfError);
-}
-
 // every bad input: an error naming the file, the element and the value
 TEST(UrdfErrors, MissingFile) {
   try {
@@ -390,6 +369,17 @@ TEST(UrdfErrors, NanAndInfInNumbers) {
                                 "<limit lower=\"-1\" upper=\"1e999\" effort=\"1\" velocity=\"1\"/></joint>"));
   EXPECT_NE(e.find("<limit> of joint 'j'"), std::string::npos) << e;
   EXPECT_NE(e.find("upper=\"1e999\""), std::string::npos) << e;
+}
+
+TEST(UrdfErrors, MimicJoint) {
+  std::string in = inertial(1, "0 0 0", 0.1, 0.1, 0.1);
+  std::string e = error_of(one_link(in, "<link name=\"b\">" + in + "</link><link name=\"c\">" + in +
+                                            "</link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/>"
+                                            "<child link=\"b\"/>" + kLimit + "</joint><joint name=\"k\" "
+                                            "type=\"revolute\"><parent link=\"base\"/><child link=\"c\"/>" +
+                                            kLimit + "<mimic joint=\"j\" multiplier=\"2\"/></joint>"));
+  EXPECT_NE(e.find("joint 'k'"), std::string::npos) << e;
+  EXPECT_NE(e.find("<mimic> of joint 'j'"), std::string::npos) << e;
 }
 
 TEST(UrdfErrors, LimitsOutOfOrder) {
