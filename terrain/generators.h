@@ -21,6 +21,9 @@
 //                Herd interpolates linearly along the triangulated surface (stays in [0, h_max]).
 // Step edges, step widths and platforms are whole numbers of grid cells: a step of height s
 // rises over one cell (the triangulated surface has no vertical faces), then its tread is flat.
+// On the two pyramid ridges that run against the cell diagonal (x = -y), the triangulation cuts
+// across the ridge: a strip one cell wide there has triangles of gradient up to sqrt(2) times the
+// slope (or riser) gradient. MuJoCo's hfield of the same field has the same facets.
 #pragma once
 #include <cstdint>
 #include <random>

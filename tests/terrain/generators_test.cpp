@@ -211,3 +211,16 @@ TEST(TerrainGenerators, NoNegativeZero) {
   const auto f = terrain::generate(small(), TerrainType::StairsDown, 3, rng);
   EXPECT_FALSE(std::signbit(f.max_height()));
 }
+
+// a finer grid (0.05 m, SPEC 3 allows it): same steps and platform, steeper risers
+TEST(TerrainGenerators, FinerResolution) {
+  auto p = small(4.0);
+  p.resolution = 0.05;
+  const auto f = terrain::pyramid_stairs_field(p, 0.1);
+  EXPECT_EQ(f.nx(), 161);
+  EXPECT_NEAR(f.height(1.45, 0.0), 0.0, 1e-9);   // flat top to 1.45 m
+  EXPECT_NEAR(f.height(1.5, 0.0), 0.1, 1e-6);    // first tread from 1.5 m
+  EXPECT_NEAR(f.height(1.75, 0.0), 0.1, 1e-6);
+  EXPECT_NEAR(f.height(1.8, 0.0), 0.2, 1e-6);    // period 0.3 m
+  EXPECT_NEAR(f.height(1.775, 0.0), 0.15, 1e-6); // riser of one 0.05 m cell
+}
