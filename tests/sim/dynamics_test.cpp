@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "robot/anymal_d.h"
+#include "robot/urdf.h"
 #include "tests/sim/test_models.h"
 
 namespace {
@@ -26,11 +28,12 @@ double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
   return r;
 }
 
-// models of the suite: random trees of several sizes and the ANYmal-shaped tree
+// models of the suite: random trees of several sizes, an ANYmal-shaped tree, ANYmal D
 std::vector<Model> suite() {
   std::vector<Model> ms;
   for (unsigned s = 1; s <= 6; ++s) ms.push_back(sim::test::random_tree(s, 1 + 3 * s));
   ms.push_back(sim::test::anymal_shaped(7));
+  ms.push_back(robot::load_urdf(robot::anymal_d_urdf_path()));
   return ms;
 }
 
@@ -222,7 +225,7 @@ TEST(Dynamics, FreeBodyAnalytic) {
 
 // the float instantiation agrees with double to float precision
 TEST(Dynamics, FloatAgreesWithDouble) {
-  Model m = sim::test::anymal_shaped(3);
+  Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   auto s = sim::test::random_state(m, 12, 2.0, 5.0);
   std::vector<float> q(s.q.begin(), s.q.end()), v(s.v.begin(), s.v.end()), tau(s.tau.begin(), s.tau.end());
   sim::Workspace<float> wf(m);

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "sim/reference/cvode.h"
+#include "robot/anymal_d.h"
+#include "robot/urdf.h"
 #include "tests/sim/test_models.h"
 
 namespace {
@@ -39,7 +41,7 @@ TEST(Integrate, PositionMatchesMujoco) {
 
 // one semi-implicit Euler step is MuJoCo's Euler step (no damping, no contacts)
 TEST(Integrate, EulerStepMatchesMujoco) {
-  Model m = sim::test::anymal_shaped(5);
+  Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   MjModelPtr mm = load(m);
   ASSERT_TRUE(mm);
   mm->opt.integrator = mjINT_EULER;
@@ -57,7 +59,7 @@ TEST(Integrate, EulerStepMatchesMujoco) {
 
 // semi-implicit Euler converges to the CVODE trajectory at first order: the error halves with dt
 TEST(Integrate, EulerConvergesAtFirstOrder) {
-  Model m = sim::test::anymal_shaped(2);
+  Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   auto s = sim::test::random_state(m, 21, 1.0, 2.0);
   const double T = 0.2;
   std::vector<double> times{T};

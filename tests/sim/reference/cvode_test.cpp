@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "sim/dynamics.h"
+#include "robot/anymal_d.h"
+#include "robot/urdf.h"
 #include "tests/sim/test_models.h"
 
 namespace {
@@ -22,7 +24,7 @@ void passive(double, std::span<const double>, std::span<const double>, std::span
 
 // the passive tumbling system (no gravity) keeps its energy to 1e-7 over 10 s
 TEST(Cvode, ConservesEnergyWithoutGravity) {
-  Model m = sim::test::anymal_shaped(1);
+  Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   m.gravity = {0, 0, 0};
   auto s = sim::test::random_state(m, 4, 2.0);
   double e0 = sim::energy(m, s.q, s.v).kinetic;
