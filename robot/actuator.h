@@ -1,6 +1,6 @@
 // The ANYdrive as a DC motor (IsaacLab's DCMotor): a PD law, then a torque-speed limit (SPEC §1).
 #pragma once
-#include <algorithm>
+#include "sim/scalar.h"
 
 namespace robot {
 
@@ -15,11 +15,11 @@ struct DcMotorParams {
 // tau = kp (q* - q) - kd qdot, clipped to [tau_min(qdot), tau_max(qdot)] with
 //   tau_max = clip(sat (1 - qdot / vmax), 0, effort),  tau_min = clip(sat (-1 - qdot / vmax), -effort, 0)
 // (IsaacLab, isaaclab/actuators/actuator_pd.py, DCMotor._clip_effort). Branch-free over S: min and
-// max are found by overload, so a SIMD lane type with its own min/max plugs in.
+// max are sim/scalar.h's helpers found by overload, so a SIMD lane type with its overloads plugs in.
 template <class S>
 inline S dc_motor_torque(const DcMotorParams& p, const S& q_target, const S& q, const S& qdot) {
-  using std::max;
-  using std::min;
+  using sim::max;
+  using sim::min;
   const S zero(0), one(1), sat(p.saturation), eff(p.effort), vmax(p.vmax);
   const S tau = S(p.kp) * (q_target - q) - S(p.kd) * qdot;
   const S ratio = qdot / vmax;

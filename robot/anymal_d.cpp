@@ -71,6 +71,22 @@ double anymal_d_default_angle(const std::string& name) {
   return front ? -0.8 : 0.8;
 }
 
+std::array<int, 4> anymal_d_foot_geoms(const sim::Model& m) {
+  std::array<int, 4> feet{};
+  for (int leg = 0; leg < 4; ++leg) {
+    const std::string shank = std::string(anymal_d_legs[leg]) + "_SHANK";
+    const int b = m.body_id(shank);
+    if (b < 0) throw std::invalid_argument("anymal_d_foot_geoms: model '" + m.name + "' has no body '" + shank + "'");
+    int found = 0;
+    for (int g = 0; g < m.ngeom; ++g)
+      if (m.geom_body[g] == b && m.geom_type[g] == sim::GeomType::Sphere) feet[leg] = g, ++found;
+    if (found != 1)
+      throw std::invalid_argument("anymal_d_foot_geoms: body '" + shank + "' has " + std::to_string(found) +
+                                  " sphere geoms, not 1");
+  }
+  return feet;
+}
+
 std::vector<double> anymal_d_default_joint_angles(const sim::Model& m) {
   std::vector<double> q(m.njnt);
   for (int j = 0; j < m.njnt; ++j) q[j] = anymal_d_default_angle(m.jnt_name[j]);

@@ -1,5 +1,6 @@
 // ANYmal D as Herd uses it: the shipped lumped description and the task's robot constants (SPEC §1).
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,13 @@ double anymal_d_default_angle(const std::string& joint_name);
 
 // the default angles in the model's joint order
 std::vector<double> anymal_d_default_joint_angles(const sim::Model& m);
+
+// the leg prefixes in the model's order
+inline constexpr std::array<const char*, 4> anymal_d_legs = {"LF", "RF", "LH", "RH"};
+
+// the foot sphere of each leg (LF, RF, LH, RH): the one sphere geom on "<leg>_SHANK".
+// Throws std::invalid_argument when a shank body is missing or has not exactly one sphere.
+std::array<int, 4> anymal_d_foot_geoms(const sim::Model& m);
 
 inline constexpr double anymal_d_spawn_height = 0.6;   // base height at spawn, m
 inline constexpr double anymal_d_foot_radius = 0.031455;  // foot sphere radius, m

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <experimental/simd>
+
 namespace {
 const robot::DcMotorParams p;  // SPEC §1: kp 80, kd 2, saturation 120, effort 80, vmax 7.5
 }
@@ -63,4 +65,14 @@ TEST(Actuator, ParamsFloatAndBatch) {
     EXPECT_EQ(td[i], robot::dc_motor_torque(p, qt[i], qq[i], qd[i])) << i;
     EXPECT_NEAR(tf[i], expect[i], 1e-4) << i;
   }
+}
+
+// the same template runs lane-wise on a SIMD type (its min/max found by argument-dependent lookup)
+TEST(Actuator, SimdLanesMatchScalar) {
+  namespace stdx = std::experimental;
+  using Lane = stdx::fixed_size_simd<double, 4>;
+  const double qt[4] = {0.1, 2.0, -2.0, -0.5}, qq[4] = {0, 0, 0, 0}, qd[4] = {1, 5, -5, 10};
+  Lane t(qt, stdx::element_aligned), q(qq, stdx::element_aligned), v(qd, stdx::element_aligned);
+  Lane tau = robot::dc_motor_torque(p, t, q, v);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(tau[i], robot::dc_motor_torque(p, qt[i], qq[i], qd[i])) << i;
 }

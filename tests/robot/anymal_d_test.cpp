@@ -243,3 +243,18 @@ TEST(AnymalD, DefaultsAndConstants) {
   EXPECT_EQ(robot::anymal_d_frozen_joints(),
             (std::vector<std::string>{"inspection_payload_mount_to_pan", "inspection_payload_pan_to_tilt"}));
 }
+
+// the four foot spheres, leg by leg, and a clear error on a model without them
+TEST(AnymalD, FootGeoms) {
+  sim::Model m = robot::load_anymal_d();
+  std::array<int, 4> feet = robot::anymal_d_foot_geoms(m);
+  for (int leg = 0; leg < 4; ++leg) {
+    EXPECT_EQ(m.geom_name[feet[leg]], std::string(robot::anymal_d_legs[leg]) + "_FOOT/1");
+    EXPECT_EQ(m.geom_size[feet[leg]][0], robot::anymal_d_foot_radius);
+  }
+  sim::Model other = robot::load_urdf_string(
+      "<robot name=\"x\"><link name=\"base\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" "
+      "ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link></robot>",
+      "x.urdf");
+  EXPECT_THROW(robot::anymal_d_foot_geoms(other), std::invalid_argument);
+}
