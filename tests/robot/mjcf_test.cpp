@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -416,4 +417,40 @@ TEST(Mjcf, AnymalD) {
   int feet = 0;
   for (int g = 0; g < mj->ngeom; ++g) feet += mj->geom_type[g] == mjGEOM_SPHERE;
   EXPECT_EQ(feet, 4);
+}
+
+// with a floor and contacts on, the dropped (unactuated) robot first lands on its four feet and
+// then collapses onto the floor without passing through it; robot geoms never touch each other
+// unless self_collision is on
+TEST(Mjcf, FloorContactsAndNoSelfCollision) {
+  sim::Model m = robot::load_anymal_d();
+  robot::MjcfOptions o;
+  o.floor = true;
+  for (bool self : {false, true}) {
+    SCOPED_TRACE(self ? "self_collision on" : "self_collision off");
+    o.self_collision = self;
+    auto mj = load_xml_string(robot::to_mjcf(m, o));
+    test_support::MjDataPtr d(mj_makeData(mj.get()));
+    d->qpos[2] = 0.6;
+    std::vector<double> q0 = robot::anymal_d_default_joint_angles(m);
+    for (int j = 0; j < m.njnt; ++j) d->qpos[7 + j] = q0[j];
+    int floor = mj_name2id(mj.get(), mjOBJ_GEOM, "floor");
+    std::set<int> feet;
+    int robot_robot = 0;
+    for (int step = 0; step < 200; ++step) {  // 1 s
+      mj_step(mj.get(), d.get());
+      for (int c = 0; c < d->ncon; ++c) {
+        int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+        if (g1 != floor && g2 != floor) ++robot_robot;
+        int other = g1 == floor ? g2 : g1;
+        if ((g1 == floor || g2 == floor) && mj->geom_type[other] == mjGEOM_SPHERE) feet.insert(other);
+      }
+    }
+    EXPECT_EQ(feet.size(), 4u);
+    EXPECT_GT(d->qpos[2], 0.05) << "the base sank into the floor";
+    EXPECT_LT(d->qpos[2], 0.3) << "the unactuated robot should have collapsed";
+    if (!self) {
+      EXPECT_EQ(robot_robot, 0);
+    }
+  }
 }
