@@ -1,6 +1,7 @@
 // Herd's rigid-body dynamics against MuJoCo 2.2.2 on ANYmal D (Herd's description, exported as MJCF):
 // total mass, mass matrix (CRBA vs mj_fullM), forward dynamics (ABA vs mj_forward with qfrc_applied)
-// and 2 s trajectories (Herd's CVODE reference vs MuJoCo's RK4 at dt 1e-4). Contacts, limits,
+// 2 s trajectories (Herd's CVODE reference vs MuJoCo's RK4 at dt 1e-4) and Herd's semi-implicit
+// Euler step vs MuJoCo's Euler integrator (the same discrete scheme). Contacts, limits,
 // actuation and passive forces are off in MuJoCo: Herd's smooth dynamics have none of them.
 // Both sides use MuJoCo's coordinates (sim/model.h), so q, v, tau and M compare index for index.
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 #include "robot/anymal_d.h"
 #include "robot/mjcf.h"
 #include "sim/dynamics.h"
+#include "sim/integrate.h"
+#include "sim/reference/cvode.h"
 #include "tests/support/mujoco_util.h"
 
 namespace {
@@ -161,4 +164,67 @@ TEST(DynamicsMujoco, InverseDynamicsOfMujocoQacc) {
     ASSERT_LE(e, 1e-8) << "state " << trial;
   }
   std::printf("[ measured ] RNEA(MuJoCo qacc) vs tau: max relative error %.3g over 20 states\n", worst);
+}
+
+namespace {
+
+// max |a - b| over q (quaternion sign aligned: q and -q are one rotation) and v
+double state_error(const std::vector<double>& q, const std::vector<double>& v, const mjData* d, int nq, int nv) {
+  double dot = 0.0;
+  for (int k = 3; k < 7; ++k) dot += q[k] * d->qpos[k];
+  double sign = dot < 0.0 ? -1.0 : 1.0, e = 0.0;
+  for (int k = 0; k < nq; ++k) e = std::max(e, std::abs((k >= 3 && k < 7 ? sign : 1.0) * q[k] - d->qpos[k]));
+  for (int k = 0; k < nv; ++k) e = std::max(e, std::abs(v[k] - d->qvel[k]));
+  return e;
+}
+
+}  // namespace
+
+// 2 s from 4 random states under random constant tau: Herd's CVODE run (ABA right-hand side,
+// rtol 1e-12) vs MuJoCo's RK4 at dt 1e-4; max state error <= 1e-6 at t = 0.5, 1, 1.5, 2 s
+TEST(DynamicsMujoco, Trajectories) {
+  const double dt = 1e-4;
+  Fixture f = anymal(robot::MjcfIntegrator::RK4, dt);
+  MjDataPtr d(mj_makeData(f.mj.get()));
+  Sampler s(4);
+  sim::reference::CvodeOptions opt;
+  opt.rtol = 1e-12;
+  opt.atol = 1e-12;
+  double worst = 0.0;
+  for (int run = 0; run < 4; ++run) {
+    std::vector<double> q = s.q(f.model), v = s.v(f.model), tau = s.tau(f.model, 20.0, 2.0, 0.5);
+    set_state(f.mj.get(), d.get(), q, v, tau);
+    sim::reference::CvodeIntegrator herd(f.model, q, v, tau, opt);
+    int step = 0;
+    for (int k = 1; k <= 4; ++k) {
+      double t = 0.5 * k;
+      for (; step < static_cast<int>(std::lround(t / dt)); ++step) mj_step(f.mj.get(), d.get());
+      sim::reference::CvodeSample x = herd.advance_to(t);
+      double e = state_error(x.q, x.v, d.get(), f.model.nq, f.model.nv);
+      worst = std::max(worst, e);
+      EXPECT_LE(e, 1e-6) << "run " << run << " t " << t;
+    }
+  }
+  std::printf("[ measured ] trajectories: max state error %.3g (4 runs, 2 s, MuJoCo RK4 dt 1e-4)\n", worst);
+}
+
+// Herd's semi-implicit Euler vs MuJoCo's Euler integrator (no damping: the same discrete map)
+// for 1 s at dt 0.005 from 4 random states: they agree to rounding
+TEST(DynamicsMujoco, SemiImplicitEulerMatchesMujocoEuler) {
+  const double dt = 0.005;
+  Fixture f = anymal(robot::MjcfIntegrator::Euler, dt);
+  MjDataPtr d(mj_makeData(f.mj.get()));
+  Sampler s(5);
+  double worst = 0.0;
+  for (int run = 0; run < 4; ++run) {
+    std::vector<double> q = s.q(f.model), v = s.v(f.model), tau = s.tau(f.model, 20.0, 2.0, 0.5);
+    set_state(f.mj.get(), d.get(), q, v, tau);
+    for (int step = 0; step < 200; ++step) mj_step(f.mj.get(), d.get());
+    sim::semi_implicit_euler(f.model, q, v, tau, dt, 200);
+    double e = state_error(q, v, d.get(), f.model.nq, f.model.nv);
+    worst = std::max(worst, e);
+    EXPECT_LE(e, 1e-9) << "run " << run;
+  }
+  std::printf("[ measured ] semi-implicit Euler vs MuJoCo Euler: max state error %.3g (4 runs, 1 s, dt 0.005)\n",
+              worst);
 }
