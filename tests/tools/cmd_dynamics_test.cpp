@@ -174,3 +174,22 @@ TEST(CmdDynamics, MissingUrdfIsAnError) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("/nonexistent/robot.urdf"), std::string::npos) << r.output;
 }
+
+// --urdf and --freeze: the upstream description with the payload frozen gives the shipped model's qacc
+TEST(CmdDynamics, UpstreamUrdfWithFrozenPayload) {
+  std::string urdf = std::string(HERD_SHARED_DIR) + "/robots/anymal_d/anymal.urdf";
+  if (!std::ifstream(urdf)) GTEST_SKIP() << urdf << " is absent";
+  sim::Model m = robot::load_anymal_d();
+  std::mt19937_64 rng(10);
+  Line l = random_line(m, rng);
+  std::string freeze;
+  for (const auto& j : robot::anymal_d_frozen_joints()) freeze += (freeze.empty() ? "" : ",") + j;
+  Result r = herd("dynamics --urdf '" + urdf + "' --freeze " + freeze, l.json() + "\n");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto qacc = nlohmann::json::parse(lines_of(r.output).at(0)).at("qacc").get<std::vector<double>>();
+  EXPECT_LE(rel_error(qacc, sim::forward_dynamics(m, l.q, l.v, l.tau)), 1e-12);
+  // without the freeze the upstream model has two more joints: the sizes follow the model
+  Result unfrozen = herd("dynamics --urdf '" + urdf + "'", l.json() + "\n");
+  EXPECT_NE(unfrozen.status, 0);
+  EXPECT_NE(unfrozen.output.find("field 'q' has 19 values, expected 21"), std::string::npos) << unfrozen.output;
+}
