@@ -1,0 +1,42 @@
+// Contacts as detection hands them to the solver: fixed slots per env, one mask per slot.
+//
+// Slots: every sphere geom of the Model (ANYmal D: the four feet) owns one slot, filled by the
+// sphere-vs-heightfield fast path; the other primitives (boxes, cylinders of the base, thighs,
+// shanks) share `body_slots` slots, filled by FCL for the shapes that survive the height cull
+// (deepest first). The count is fixed per Model so that a SIMD lane type (one lane = one env) can
+// hold every env's contacts in the same layout.
+#pragma once
+#include <vector>
+
+#include "sim/model.h"
+#include "sim/scalar.h"
+#include "sim/spatial.h"
+
+namespace sim {
+
+// detection settings (part of the simulation config)
+struct ContactParams {
+  double margin = 0.01;  // m: contacts are generated while the gap is below this (speculative)
+  int body_slots = 8;    // slots shared by the non-sphere primitives, per env
+};
+
+// one contact slot
+template <class S>
+struct Contact {
+  Vec3<S> p;       // contact point on the terrain surface, world frame
+  Vec3<S> n;       // unit normal, world frame, from the terrain toward the body
+  S depth;         // penetration along n, m: > 0 penetrating, < 0 a gap within the margin
+  int body = -1;   // moving body of the primitive (-1: slot empty)
+  int geom = -1;   // geom id of the primitive
+  Mask<S> active;  // slot holds a contact
+};
+
+// the slot layout of a Model: sphere geoms first (fixed), then the shared body slots
+struct ContactLayout {
+  explicit ContactLayout(const Model& m, const ContactParams& p = {});
+  std::vector<int> sphere_geoms;  // geom id of each fixed sphere slot, in geom order
+  int body_slots = 0;             // shared slots after the sphere slots
+  int nslot = 0;                  // sphere_geoms.size() + body_slots
+};
+
+}  // namespace sim

@@ -1,0 +1,30 @@
+#include "sim/contact.h"
+
+#include <gtest/gtest.h>
+
+#include "robot/anymal_d.h"
+
+// ANYmal D: the four foot spheres get fixed slots, in geom order, then the shared body slots
+TEST(ContactLayout, AnymalFeetFirst) {
+  const sim::Model m = robot::load_anymal_d();
+  sim::ContactParams p;
+  p.body_slots = 6;
+  const sim::ContactLayout lay(m, p);
+  ASSERT_EQ(lay.sphere_geoms.size(), 4u);
+  for (int g : lay.sphere_geoms) {
+    EXPECT_EQ(m.geom_type[g], sim::GeomType::Sphere);
+    EXPECT_NE(m.body_name[m.geom_body[g]].find("SHANK"), std::string::npos) << m.geom_name[g];
+  }
+  EXPECT_LT(lay.sphere_geoms[0], lay.sphere_geoms[3]);
+  EXPECT_EQ(lay.nslot, 10);
+}
+
+TEST(ContactLayout, RejectsBadParams) {
+  const sim::Model m = robot::load_anymal_d();
+  sim::ContactParams p;
+  p.body_slots = -1;
+  EXPECT_THROW(sim::ContactLayout(m, p), std::invalid_argument);
+  p.body_slots = 4;
+  p.margin = -0.1;
+  EXPECT_THROW(sim::ContactLayout(m, p), std::invalid_argument);
+}
