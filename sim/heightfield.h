@@ -16,25 +16,31 @@
 // Heights are float (SPEC 3: 0.005 m vertical resolution or float).
 //
 // The queries are templates over the scalar S (double, float) written with selects instead of
-// branches on values, so a SIMD lane type can reuse them once it supplies floor/min/max/select
-// and a gather of the four corner heights (the one lane-specific step, corners()).
+// branches on values (sim/scalar.h's select/min/max/sqrt, plus hf_detail::floor), so a SIMD lane
+// type can reuse them once it adds those overloads and a gather of the four corner heights (the
+// one lane-specific step: the cell indices i, j and corners()).
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "sim/scalar.h"
+
 namespace sim {
 
 namespace hf_detail {
-// scalar select; a lane type overloads this (found by unqualified lookup in this namespace)
-inline double select(bool m, double a, double b) { return m ? a : b; }
-inline float select(bool m, float a, float b) { return m ? a : b; }
-template <class S> S clamp(S x, S lo, S hi) {
-  using std::max;
-  using std::min;
-  return min(max(x, lo), hi);
-}
+// floor is not (yet) among sim/scalar.h's helpers; a lane type overloads it here
+inline double floor(double x) { return std::floor(x); }
+inline float floor(float x) { return std::floor(x); }
+// clamp via std::min/max (one minsd/maxsd each: sim::min's fmin keeps NaN rules and is slower
+// here); a lane type's min/max are found by argument-dependent lookup
+inline double min(double a, double b) { return std::min(a, b); }
+inline float min(float a, float b) { return std::min(a, b); }
+inline double max(double a, double b) { return std::max(a, b); }
+inline float max(float a, float b) { return std::max(a, b); }
+template <class S> S clamp(S x, S lo, S hi) { return min(max(x, lo), hi); }
 }  // namespace hf_detail
 
 // conservative height interval of the surface over an x-y box
@@ -111,8 +117,7 @@ class Heightfield {
 template <class S>
 void Heightfield::locate(S x, S y, int& i, int& j, S& u, S& v, S& inside_x, S& inside_y) const {
   using hf_detail::clamp;
-  using hf_detail::select;
-  using std::floor;
+  using hf_detail::floor;
   const S fx = (x - S(ox_)) * S(inv_res_);
   const S fy = (y - S(oy_)) * S(inv_res_);
   const S cx = clamp(floor(fx), S(0), S(nx_ - 2));
@@ -121,8 +126,8 @@ void Heightfield::locate(S x, S y, int& i, int& j, S& u, S& v, S& inside_x, S& i
   j = int(cy);
   u = clamp(fx - cx, S(0), S(1));
   v = clamp(fy - cy, S(0), S(1));
-  inside_x = select((fx >= S(0)) & (fx <= S(nx_ - 1)), S(1), S(0));
-  inside_y = select((fy >= S(0)) & (fy <= S(ny_ - 1)), S(1), S(0));
+  inside_x = select(fx >= S(0), S(1), S(0)) * select(fx <= S(nx_ - 1), S(1), S(0));
+  inside_y = select(fy >= S(0), S(1), S(0)) * select(fy <= S(ny_ - 1), S(1), S(0));
 }
 
 template <class S> void Heightfield::corners(int i, int j, S& h00, S& h10, S& h01, S& h11) const {
@@ -134,7 +139,6 @@ template <class S> void Heightfield::corners(int i, int j, S& h00, S& h10, S& h0
 }
 
 template <class S> void Heightfield::height_gradient(S x, S y, S& h, S& dhdx, S& dhdy) const {
-  using hf_detail::select;
   int i, j;
   S u, v, in_x, in_y, h00, h10, h01, h11;
   locate(x, y, i, j, u, v, in_x, in_y);
@@ -155,7 +159,6 @@ template <class S> S Heightfield::height(S x, S y) const {
 }
 
 template <class S> void Heightfield::normal(S x, S y, S n[3]) const {
-  using std::sqrt;
   S h, gx, gy;
   height_gradient(x, y, h, gx, gy);
   const S inv = S(1) / sqrt(gx * gx + gy * gy + S(1));

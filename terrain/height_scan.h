@@ -59,11 +59,10 @@ double yaw_of_quat(double w, double x, double y, double z);
 
 template <class S, class O>
 void HeightScan::scan(const sim::Heightfield& f, S bx, S by, S bz, S yaw, O* out) const {
-  using std::cos;
-  using std::max;
-  using std::min;
-  using std::sin;
-  const S c = cos(yaw), s = sin(yaw);
+  using sim::max;
+  using sim::min;
+  S s, c;
+  sim::sin_cos(yaw, s, c);
   const S off = S(params_.offset), lim = S(params_.clip);
   for (int p = 0; p < num_points(); ++p) {
     // rotate the pattern point by the yaw, then translate to the base
