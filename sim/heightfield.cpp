@@ -108,10 +108,14 @@ int Heightfield::cell_y(double y) const {
   return int(std::clamp(f, 0.0, double(ny_ - 2)));
 }
 
+Heightfield::CellRange Heightfield::cells_in_box(double x0, double y0, double x1, double y1) const {
+  return {cell_x(std::min(x0, x1)), cell_y(std::min(y0, y1)), cell_x(std::max(x0, x1)),
+          cell_y(std::max(y0, y1))};
+}
+
 // the cell span s fits in blocks of 2^k > s cells, so the box meets at most 2 x 2 blocks
 HeightRange Heightfield::height_range(double x0, double y0, double x1, double y1) const {
-  const int i0 = cell_x(std::min(x0, x1)), i1 = cell_x(std::max(x0, x1));
-  const int j0 = cell_y(std::min(y0, y1)), j1 = cell_y(std::max(y0, y1));
+  const auto [i0, j0, i1, j1] = cells_in_box(x0, y0, x1, y1);
   const unsigned span = unsigned(std::max(i1 - i0, j1 - j0));
   const int k = std::clamp(int(std::bit_width(span)), 1, num_levels());
   const int l = k - 1, bx = lvl_nx_[l];

@@ -83,6 +83,13 @@ class Heightfield {
   using Tri = std::array<std::array<double, 3>, 3>;
   std::array<Tri, 2> cell_triangles(int i, int j) const;
 
+  // the cells whose triangles can meet the box [x0, x1] x [y0, y1] (clamped to the grid):
+  // cells i0..i1 x j0..j1 inclusive; the FCL patch of a shape is the triangles of these cells
+  struct CellRange {
+    int i0, j0, i1, j1;
+  };
+  CellRange cells_in_box(double x0, double y0, double x1, double y1) const;
+
   // conservative height interval over the box [x0, x1] x [y0, y1] in O(1): four lookups in the
   // min/max pyramid (blocks of 2^k x 2^k cells, k >= 1); lo/hi may be looser than the truth by
   // at most the heights within one block around the box

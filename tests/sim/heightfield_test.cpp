@@ -203,3 +203,18 @@ TEST(Heightfield, MemoryAndLevels) {
   EXPECT_GT(f.memory_bytes(), base * 1.6);
   EXPECT_LT(f.memory_bytes(), base * 1.7);
 }
+
+// the cells of a box: every surface point in the box lies on a triangle of those cells
+TEST(Heightfield, CellsInBox) {
+  const auto f = random_field(40, 30, 21);  // x in [-2, 1.9], y in [1, 3.9]
+  const auto r = f.cells_in_box(-1.95, 1.31, -1.61, 1.29);  // y reversed: sorted
+  EXPECT_EQ(r.i0, 0);
+  EXPECT_EQ(r.i1, 3);
+  EXPECT_EQ(r.j0, 2);
+  EXPECT_EQ(r.j1, 3);
+  const auto out = f.cells_in_box(-9.0, -9.0, 9.0, 9.0);  // clamped to the grid
+  EXPECT_EQ(out.i0, 0);
+  EXPECT_EQ(out.j0, 0);
+  EXPECT_EQ(out.i1, 38);
+  EXPECT_EQ(out.j1, 28);
+}
