@@ -1,0 +1,85 @@
+// Contact detection against the terrain: fills the slots of sim/contact.h from the body poses.
+//
+// Two narrow phases, one stage (detect_contacts):
+// - sphere slots (the feet): the sphere fast path over S, sphere_heightfield_contact(). The contact
+//   is the closest point of the triangulated surface (sim/heightfield.h) to the centre c, searched
+//   among the triangles of a fixed block of cells x cells grid cells around c (cells sized once from
+//   r, margin and the resolution: a fixed loop count, no branch on values of S);
+//     d     = |c - p| signed: < 0 when c is below the surface (c.z < height(c.x, c.y))
+//     depth = r - d                   (> 0 penetrating, < 0 a gap; active while depth > -margin)
+//     n     = (c - p) / d             (from the terrain toward the sphere; when |c - p| ~ 0, the face
+//                                      normal of the closest triangle)
+//     p     = the closest surface point (on a face, an edge or a vertex: stair edges included).
+//   Exact while the closest point lies within r + margin of c horizontally, i.e. for any contact
+//   with depth <= 2 r + margin.
+// - body slots (boxes, cylinders, and any sphere not given a fixed slot): FCL 0.7 in double against
+//   a local triangle patch of the field (sim/collision_fcl.h), after the O(1) height cull
+//   Heightfield::may_be_within(world AABB, margin). The shared slots receive the deepest merged
+//   contacts of all body geoms (see fcl_geom_contacts for the merge rule).
+// Outside the grid both paths use the border cells (the field's own clamping): fields are sized so
+// that robots stay well inside (terrain/layout.h).
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "sim/contact.h"
+#include "sim/heightfield.h"
+#include "sim/kinematics.h"
+#include "sim/model.h"
+#include "sim/spatial.h"
+
+namespace sim {
+
+// cells per axis of the block a sphere of radius r can touch within margin on a grid of
+// resolution res: ceil(2 (r + margin) / res) + 1 (r 0.031455, margin 0.01, res 0.1 -> 2)
+int sphere_block_cells(double r, double margin, double res);
+
+// the sphere fast path: contact of the sphere (centre c, radius r) with the triangulated field,
+// from the cells x cells block of cells starting at the cell of c - (r + margin) (clamped into the
+// grid). Writes out.p, out.n, out.depth, out.active (= depth > -margin); leaves body and geom.
+template <class S>
+void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
+                                const S& margin, Contact<S>& out);
+
+// FCL objects and patch buffers of the body path (defined in sim/collision_fcl.h)
+struct FclWorkspace;
+
+// scratch of detect_contacts, sized once for (Model, layout, params, field resolution): the sphere
+// block size, one preallocated FCL triangle patch per body geom, the contact buffers
+struct CollisionWorkspace {
+  CollisionWorkspace(const Model& m, const ContactLayout& layout, const ContactParams& p, double res);
+  ~CollisionWorkspace();
+  CollisionWorkspace(CollisionWorkspace&&) noexcept;
+  CollisionWorkspace& operator=(CollisionWorkspace&&) noexcept;
+
+  double res = 0.0;                  // field resolution the buffers were sized for, m
+  double margin = 0.0;               // ContactParams::margin they were sized for, m
+  std::vector<int> sphere_cells;     // block cells of each sphere slot (layout.sphere_geoms order)
+  std::vector<int> body_geoms;       // geoms of the body path: every geom without a sphere slot
+  std::unique_ptr<FclWorkspace> fcl;  // FCL patches, shapes, requests and results
+
+  // counters of the last detect_contacts call (tests and benches)
+  int culled = 0;      // body geoms the height cull rejected
+  int fcl_calls = 0;   // body geoms handed to FCL
+  int body_found = 0;  // merged body contacts found before keeping the deepest body_slots
+};
+
+// the detection stage: sphere slots by the fast path (in S), body slots by FCL (in double, then
+// converted to S), deepest first, the rest of the slots cleared (active false, body/geom -1).
+// k holds the body poses (forward_kinematics), slots has layout.nslot entries. The field's
+// resolution and p.margin must be the ones ws was built for (std::invalid_argument otherwise).
+// Allocates nothing in Herd's code after set-up (FCL's libccd EPA allocates internally when a box
+// or cylinder penetrates a triangle).
+template <class S>
+void detect_contacts(const Model& m, const ContactLayout& layout, const ContactParams& p,
+                     CollisionWorkspace& ws, const Kinematics<S>& k, const Heightfield& hf,
+                     Contact<S>* slots);
+
+// world pose of geom g: X_world[geom_body[g]] * (geom_rot, geom_pos)
+template <class S>
+Pose<S> geom_pose(const Model& m, const Kinematics<S>& k, int g);
+
+// half extents of geom g's world axis-aligned bounding box at rotation R (world <- geom)
+Vec3<double> geom_aabb_half_extents(const Model& m, int g, const Mat3<double>& R);
+
+}  // namespace sim
