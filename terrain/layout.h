@@ -13,9 +13,10 @@
 //   rough fields spawn uniformly in a 16 m square so that robots do not all meet the same bumps;
 //   flat spawns at the origin.
 // - Memory (0.1 m resolution, float heights + min/max pyramid of 2/3 the heights' size):
-//   pyramids and flat: half size 65 m -> 1301^2 vertices = 6.8 MB + 4.5 MB = 11.3 MB per field;
-//   rough: half size 72 m -> 1441^2 = 8.3 MB + 5.5 MB = 13.8 MB. All 21 fields: about 240 MB
-//   (terrain_set.memory_bytes() reports the exact figure). Experiment B (6 fields) ~70 MB.
+//   half size 64 m (flat), 64.5 m (slopes), 65 m (stairs) -> 1281^2 .. 1301^2 vertices =
+//   6.6-6.8 MB of heights + 4.3-4.5 MB of pyramid = 10.9-11.3 MB per field; rough: half size
+//   72 m -> 1441^2 = 8.3 MB + 5.5 MB = 13.8 MB. All 21 fields: 245 MB (measured,
+//   TerrainSet::memory_bytes()). Experiment B (6 fields at level 2) ~70 MB.
 // - Cache: an env touches a few kB around its base per step (the 2.4 x 1.0 m scan, four feet);
 //   the fields as a whole do not fit in cache either way, the working set per env does.
 // - Heights grow with distance: level 3 stairs reach +-42 m at the field's edge, level 3 slopes
