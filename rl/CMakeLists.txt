@@ -1,0 +1,21 @@
+# rl: the locomotion task (uses sim, robot, terrain) and rl/ppo/ (uses nothing of Herd)
+file(GLOB HERD_RL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ppo/*.cpp)
+add_library(herd_rl STATIC ${HERD_RL_SOURCES})
+target_include_directories(herd_rl PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(herd_rl PUBLIC herd_eigen Threads::Threads)
+
+# Eigen splits its GEMM over OpenMP threads (rl::set_num_threads); without OpenMP it runs on one
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(herd_rl PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+# the locomotion task (rl/*.cpp) needs the simulator modules; rl/ppo/ does not
+foreach(lib herd_sim herd_robot herd_terrain)
+  if(TARGET ${lib})
+    target_link_libraries(herd_rl PUBLIC ${lib})
+  endif()
+endforeach()
+
+# GCC 12 warns inside Eigen's AVX-512 GEMM packing (gemm_pack_lhs, through its intrinsics headers)
+target_compile_options(herd_rl PRIVATE -Wno-maybe-uninitialized)

@@ -1,0 +1,313 @@
+// The PPO algorithm: rollout recording, GAE, and the clipped-surrogate update with manual gradients.
+#include "rl/ppo/ppo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "rl/ppo/gae.h"
+
+namespace rl {
+
+double adapt_learning_rate(const PpoConfig& cfg, double lr, double kl) {
+  if (cfg.schedule != LrSchedule::Adaptive) return lr;
+  if (kl > cfg.desired_kl * 2.0) return std::max(cfg.lr_min, lr / cfg.lr_factor);
+  if (kl < cfg.desired_kl / 2.0 && kl > 0.0) return std::min(cfg.lr_max, lr * cfg.lr_factor);
+  return lr;
+}
+
+template <class S>
+double clip_grad_norm(std::span<S> a, std::span<S> b, double max_norm) {
+  double ss = 0;
+  for (S g : a) ss += double(g) * double(g);
+  for (S g : b) ss += double(g) * double(g);
+  const double norm = std::sqrt(ss);
+  // torch: clip_coef = max_norm / (norm + 1e-6), applied when < 1
+  const double coef = max_norm / (norm + 1e-6);
+  if (coef < 1.0) {
+    const S c = S(coef);
+    for (S& g : a) g *= c;
+    for (S& g : b) g *= c;
+  }
+  return norm;
+}
+
+namespace {
+
+int max_batch_of(const PpoConfig& cfg, int num_envs) {
+  validate(cfg);
+  if (num_envs < 1) throw std::invalid_argument("rl::Ppo: num_envs " + std::to_string(num_envs) + " must be >= 1");
+  const int batch = num_envs * cfg.num_steps_per_env;
+  if (cfg.num_mini_batches > batch)
+    throw std::invalid_argument("ppo config: num_mini_batches = " + std::to_string(cfg.num_mini_batches) +
+                                " exceeds the batch of " + std::to_string(batch) + " samples");
+  return std::max(num_envs, batch / cfg.num_mini_batches);
+}
+
+}  // namespace
+
+template <class S>
+Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions)
+    : cfg_(cfg),
+      num_envs_(num_envs),
+      policy_(num_obs, num_critic_obs > 0 ? num_critic_obs : num_obs, num_actions, cfg.actor_hidden,
+              cfg.critic_hidden, cfg.init_noise_std, max_batch_of(cfg, num_envs)),
+      optimizer_(policy_.params().size(), cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps),
+      storage_(num_envs, cfg.num_steps_per_env, num_obs, num_critic_obs, num_actions),
+      mb_(storage_.make_minibatch(cfg.num_mini_batches)),
+      lr_(cfg.learning_rate),
+      infer_obs_(MatX<S>::Zero(num_obs, policy_.max_batch())),
+      last_critic_obs_(MatX<S>::Zero(storage_.num_critic_obs(), num_envs)),
+      d_mu_(MatX<S>::Zero(num_actions, mb_.size)),
+      d_value_(VecX<S>::Zero(mb_.size)),
+      d_sigma_(VecX<double>::Zero(num_actions)) {
+  if (cfg.empirical_normalization) {
+    obs_norm_.emplace(num_obs, cfg.normalizer_eps, cfg.normalizer_until);
+    if (storage_.separate_critic_obs())
+      critic_obs_norm_.emplace(num_critic_obs, cfg.normalizer_eps, cfg.normalizer_until);
+  }
+  if (cfg.num_threads > 0) set_num_threads(cfg.num_threads);
+}
+
+template <class S>
+void Ppo<S>::init(Rng& rng) {
+  policy_.init(rng);
+}
+
+template <class S>
+void Ppo<S>::check_finite(const S* x, int rows, const char* what) const {
+  const Eigen::Index n = Eigen::Index(rows) * num_envs_;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!std::isfinite(double(x[k]))) {
+      std::ostringstream s;
+      s << "rl::Ppo: " << what << " entry " << (k % rows) << " of env " << (k / rows) << " is " << x[k];
+      throw std::invalid_argument(s.str());
+    }
+  }
+}
+
+template <class S>
+const S* Ppo<S>::act(const S* obs, const S* critic_obs, Rng& rng) {
+  if (storage_.full())
+    throw std::logic_error("rl::Ppo::act: the storage holds " + std::to_string(storage_.num_steps()) +
+                           " steps already (compute_returns and update first)");
+  const int t = storage_.step(), n = num_envs_, na = policy_.num_actions();
+  check_finite(obs, storage_.num_obs(), "observation");
+  // observations as the networks see them, into the storage (rsl_rl v2: the normalizer learns each obs)
+  S* o = RolloutStorage<S>::at(storage_.observations, t, n);
+  if (obs_norm_) {
+    obs_norm_->update(obs, n);
+    obs_norm_->normalize(obs, n, o);
+  } else {
+    std::copy(obs, obs + Eigen::Index(storage_.num_obs()) * n, o);
+  }
+  const S* c = o;
+  if (storage_.separate_critic_obs()) {
+    if (critic_obs == nullptr) throw std::invalid_argument("rl::Ppo::act: critic observations expected, got nullptr");
+    check_finite(critic_obs, storage_.num_critic_obs(), "critic observation");
+    S* co = RolloutStorage<S>::at(storage_.critic_observations, t, n);
+    if (critic_obs_norm_) {
+      critic_obs_norm_->update(critic_obs, n);
+      critic_obs_norm_->normalize(critic_obs, n, co);
+    } else {
+      std::copy(critic_obs, critic_obs + Eigen::Index(storage_.num_critic_obs()) * n, co);
+    }
+    c = co;
+  }
+  // a ~ N(mu(s), sigma), log pi(a | s), V(s)
+  S* a = RolloutStorage<S>::at(storage_.actions, t, n);
+  const S* mu = policy_.act(o, n, rng, a);
+  S* mu_dst = RolloutStorage<S>::at(storage_.mu, t, n);
+  S* sigma_dst = RolloutStorage<S>::at(storage_.sigma, t, n);
+  std::copy(mu, mu + Eigen::Index(na) * n, mu_dst);
+  const S* sigma = policy_.std();
+  for (int j = 0; j < n; ++j) std::copy(sigma, sigma + na, sigma_dst + Eigen::Index(j) * na);
+  S* lp = storage_.log_probs.data() + Eigen::Index(t) * n;
+  for (int j = 0; j < n; ++j)
+    lp[j] = gaussian_log_prob(a + Eigen::Index(j) * na, mu_dst + Eigen::Index(j) * na, sigma, na);
+  const S* v = policy_.evaluate(c, n);
+  std::copy(v, v + n, storage_.values.data() + Eigen::Index(t) * n);
+  return a;
+}
+
+template <class S>
+void Ppo<S>::process_env_step(const S* rewards, const uint8_t* dones, const uint8_t* time_outs) {
+  if (storage_.full()) throw std::logic_error("rl::Ppo::process_env_step: no act() to answer (storage full)");
+  const int t = storage_.step(), n = num_envs_;
+  const Eigen::Index base = Eigen::Index(t) * n;
+  for (int j = 0; j < n; ++j) {
+    if (!std::isfinite(double(rewards[j])))
+      throw std::invalid_argument("rl::Ppo::process_env_step: reward of env " + std::to_string(j) + " is " +
+                                  std::to_string(double(rewards[j])));
+    if (dones[j] > 1 || (time_outs && time_outs[j] > 1))
+      throw std::invalid_argument("rl::Ppo::process_env_step: dones / time_outs of env " + std::to_string(j) +
+                                  " must be 0 or 1");
+    if (time_outs && time_outs[j] && !dones[j])
+      throw std::invalid_argument("rl::Ppo::process_env_step: env " + std::to_string(j) +
+                                  " timed out but is not done (a time-out ends the episode)");
+    storage_.rewards[base + j] = rewards[j];
+    storage_.dones[base + j] = S(dones[j]);
+    storage_.time_outs[base + j] = time_outs ? S(time_outs[j]) : S(0);
+  }
+  // r += gamma V(s) time_out: the cut episode keeps the value of its state
+  bootstrap_time_outs(n, S(cfg_.gamma), storage_.values.data() + base, storage_.time_outs.data() + base,
+                      storage_.rewards.data() + base);
+  storage_.add_step();
+}
+
+template <class S>
+void Ppo<S>::compute_returns(const S* last_critic_obs) {
+  if (!storage_.full())
+    throw std::logic_error("rl::Ppo::compute_returns: " + std::to_string(storage_.step()) + " of " +
+                           std::to_string(storage_.num_steps()) + " steps recorded");
+  const int n = num_envs_, nc = storage_.num_critic_obs();
+  check_finite(last_critic_obs, nc, "last critic observation");
+  // the same normalizer as the critic's input at act(), without learning from these samples
+  const std::optional<EmpiricalNormalizer<S>>& norm = storage_.separate_critic_obs() ? critic_obs_norm_ : obs_norm_;
+  if (norm)
+    norm->normalize(last_critic_obs, n, last_critic_obs_.data());
+  else
+    std::copy(last_critic_obs, last_critic_obs + Eigen::Index(nc) * n, last_critic_obs_.data());
+  const S* last_values = policy_.evaluate(last_critic_obs_.data(), n);
+  compute_gae(storage_.num_steps(), n, S(cfg_.gamma), S(cfg_.lam), storage_.rewards.data(), storage_.dones.data(),
+              storage_.values.data(), last_values, storage_.returns.data(), storage_.advantages.data());
+  if (!cfg_.normalize_advantage_per_mini_batch)
+    normalize_advantages(storage_.advantages.data(), storage_.advantages.size());
+  returns_ready_ = true;
+}
+
+template <class S>
+LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
+  const int B = mb.size, na = policy_.num_actions();
+  const S clip = S(cfg_.clip_param);
+  policy_.grads().setZero();
+  const S* mu = policy_.actor().forward(mb.obs.data(), B);
+  const S* values = policy_.critic().forward(mb.critic_input(), B);
+  const S* sigma = policy_.std();
+  double surrogate = 0, value_loss = 0, kl = 0;
+  d_sigma_.setZero();
+  const double inv_b = 1.0 / B;
+  for (int j = 0; j < B; ++j) {
+    const S* a = mb.actions.data() + Eigen::Index(j) * na;
+    const S* m = mu + Eigen::Index(j) * na;
+    // KL(old || current), without gradient (rsl_rl adapts the lr with it)
+    kl += double(gaussian_kl(mb.old_mu.data() + Eigen::Index(j) * na, mb.old_sigma.data() + Eigen::Index(j) * na, m,
+                             sigma, na));
+    // clipped surrogate: max(-A r, -A clip(r, 1 - c, 1 + c)), r = exp(log pi - log pi_old)
+    const S lp = gaussian_log_prob(a, m, sigma, na);
+    const S ratio = std::exp(lp - mb.old_log_prob[j]);
+    const S adv = mb.advantages[j];
+    const S s1 = -adv * ratio;
+    const S s2 = -adv * std::clamp(ratio, S(1) - clip, S(1) + clip);
+    surrogate += double(std::max(s1, s2));
+    // d max / d r as torch (a tie splits the gradient); clamp passes it inside [1 - c, 1 + c]
+    const S inside = (ratio >= S(1) - clip && ratio <= S(1) + clip) ? S(1) : S(0);
+    const S w1 = s1 > s2 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
+    const S w2 = s2 > s1 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
+    const S d_ratio = S(inv_b) * (-adv) * (w1 + w2 * inside);
+    const S d_lp = d_ratio * ratio;
+    // d log pi / d mu_i = (a_i - mu_i) / sigma_i^2;  d log pi / d sigma_i = (a_i - mu_i)^2 / sigma_i^3 - 1 / sigma_i
+    for (int i = 0; i < na; ++i) {
+      const S e = a[i] - m[i];
+      d_mu_(i, j) = d_lp * e / (sigma[i] * sigma[i]);
+      d_sigma_[i] += double(d_lp) * (double(e) * double(e) / (double(sigma[i]) * sigma[i] * sigma[i]) - 1.0 / sigma[i]);
+    }
+    // value loss: max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2), or (V - R)^2
+    const S v = values[j], v_old = mb.old_values[j], ret = mb.returns[j];
+    const S vcoef = S(cfg_.value_loss_coef * inv_b);
+    if (cfg_.use_clipped_value_loss) {
+      const S dv = v - v_old;
+      const S vc = v_old + std::clamp(dv, -clip, clip);
+      const S l1 = (v - ret) * (v - ret), l2 = (vc - ret) * (vc - ret);
+      value_loss += double(std::max(l1, l2));
+      const S v_inside = (dv >= -clip && dv <= clip) ? S(1) : S(0);
+      const S u1 = l1 > l2 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
+      const S u2 = l2 > l1 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
+      d_value_[j] = vcoef * (u1 * S(2) * (v - ret) + u2 * S(2) * (vc - ret) * v_inside);
+    } else {
+      value_loss += double((ret - v) * (ret - v));
+      d_value_[j] = vcoef * S(2) * (v - ret);
+    }
+  }
+  // entropy bonus: the std is state-independent, so every sample has the same entropy
+  const double entropy = double(gaussian_entropy(sigma, na));
+  for (int i = 0; i < na; ++i) d_sigma_[i] -= cfg_.entropy_coef / double(sigma[i]);
+  policy_.actor().backward(mb.obs.data(), d_mu_.data(), B);
+  policy_.critic().backward(mb.critic_input(), d_value_.data(), B);
+  S* g_std = policy_.grads().data() + policy_.std_offset();
+  for (int i = 0; i < na; ++i) g_std[i] += S(d_sigma_[i]);
+
+  LossTerms out;
+  out.surrogate = surrogate * inv_b;
+  out.value = value_loss * inv_b;
+  out.entropy = entropy;
+  out.kl = kl * inv_b;
+  out.total = out.surrogate + cfg_.value_loss_coef * out.value - cfg_.entropy_coef * out.entropy;
+  return out;
+}
+
+template <class S>
+PpoStats Ppo<S>::update(Rng& rng) {
+  if (!returns_ready_) throw std::logic_error("rl::Ppo::update: compute_returns first");
+  const int M = cfg_.num_mini_batches;
+  PpoStats st;
+  storage_.shuffle(rng, M);
+  VecX<S>& g = policy_.grads();
+  for (int epoch = 0; epoch < cfg_.num_learning_epochs; ++epoch) {
+    if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M);
+    for (int i = 0; i < M; ++i) {
+      storage_.gather(i, M, mb_);
+      if (cfg_.normalize_advantage_per_mini_batch) normalize_advantages(mb_.advantages.data(), mb_.size);
+      const LossTerms terms = loss_and_grad(mb_);
+      // the lr of this step already follows this minibatch's KL (rsl_rl order)
+      lr_ = adapt_learning_rate(cfg_, lr_, terms.kl);
+      if (cfg_.clip_grad_per_network) {
+        // actor with its std, then the critic
+        st.grad_norm += clip_grad_norm(std::span<S>(g.data(), policy_.actor_size()),
+                                       std::span<S>(g.data() + policy_.std_offset(), policy_.num_actions()),
+                                       cfg_.max_grad_norm);
+        clip_grad_norm(std::span<S>(g.data() + policy_.critic_offset(), policy_.critic_size()), std::span<S>(),
+                       cfg_.max_grad_norm);
+      } else {
+        st.grad_norm += clip_grad_norm(std::span<S>(g.data(), g.size()), std::span<S>(), cfg_.max_grad_norm);
+      }
+      optimizer_.step(policy_.params().data(), g.data(), lr_);
+      st.value_loss += terms.value;
+      st.surrogate_loss += terms.surrogate;
+      st.entropy += terms.entropy;
+      st.kl += terms.kl;
+      ++st.num_updates;
+    }
+  }
+  const double k = 1.0 / st.num_updates;
+  st.value_loss *= k;
+  st.surrogate_loss *= k;
+  st.entropy *= k;
+  st.kl *= k;
+  st.grad_norm *= k;
+  st.learning_rate = lr_;
+  st.mean_std = policy_.mean_std();
+  storage_.clear();
+  returns_ready_ = false;
+  ++iteration_;
+  return st;
+}
+
+template <class S>
+const S* Ppo<S>::act_inference(const S* obs, int b) {
+  if (b < 1 || b > max_batch())
+    throw std::invalid_argument("rl::Ppo::act_inference: batch " + std::to_string(b) + " outside [1, " +
+                                std::to_string(max_batch()) + "]");
+  if (!obs_norm_) return policy_.act_inference(obs, b);
+  obs_norm_->normalize(obs, b, infer_obs_.data());
+  return policy_.act_inference(infer_obs_.data(), b);
+}
+
+template double clip_grad_norm(std::span<float>, std::span<float>, double);
+template double clip_grad_norm(std::span<double>, std::span<double>, double);
+template class Ppo<float>;
+template class Ppo<double>;
+
+}  // namespace rl

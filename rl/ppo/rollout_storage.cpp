@@ -1,0 +1,89 @@
+// Rollout buffers: one column per (step, env) sample; minibatches gathered through a permutation.
+#include "rl/ppo/rollout_storage.h"
+
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace rl {
+
+template <class S>
+RolloutStorage<S>::RolloutStorage(int num_envs, int num_steps, int num_obs, int num_critic_obs, int num_actions)
+    : num_envs_(num_envs), num_steps_(num_steps), num_obs_(num_obs), num_critic_obs_(num_critic_obs),
+      num_actions_(num_actions), separate_critic_obs_(num_critic_obs > 0) {
+  if (num_envs < 1 || num_steps < 1 || num_obs < 1 || num_actions < 1 || num_critic_obs < 0)
+    throw std::invalid_argument("rl::RolloutStorage: sizes envs " + std::to_string(num_envs) + ", steps " +
+                                std::to_string(num_steps) + ", obs " + std::to_string(num_obs) + ", critic obs " +
+                                std::to_string(num_critic_obs) + ", actions " + std::to_string(num_actions) +
+                                " must be >= 1 (critic obs >= 0)");
+  const Eigen::Index n = Eigen::Index(num_envs) * num_steps;
+  observations = MatX<S>::Zero(num_obs, n);
+  if (separate_critic_obs_) critic_observations = MatX<S>::Zero(num_critic_obs, n);
+  actions = MatX<S>::Zero(num_actions, n);
+  mu = MatX<S>::Zero(num_actions, n);
+  sigma = MatX<S>::Zero(num_actions, n);
+  for (VecX<S>* v : {&rewards, &dones, &time_outs, &values, &log_probs, &returns, &advantages}) *v = VecX<S>::Zero(n);
+  indices_.resize(size_t(n));
+  for (size_t i = 0; i < indices_.size(); ++i) indices_[i] = int(i);
+}
+
+template <class S>
+void RolloutStorage<S>::add_step() {
+  if (step_ >= num_steps_)
+    throw std::logic_error("rl::RolloutStorage: overflow at step " + std::to_string(step_) + " of " +
+                           std::to_string(num_steps_) + " (update() clears the storage)");
+  ++step_;
+}
+
+template <class S>
+void RolloutStorage<S>::shuffle(Rng& rng, int num_mini_batches) {
+  if (num_mini_batches < 1 || num_mini_batches > batch_size())
+    throw std::invalid_argument("rl::RolloutStorage::shuffle: " + std::to_string(num_mini_batches) +
+                                " minibatches for a batch of " + std::to_string(batch_size()));
+  const size_t used = size_t(num_mini_batches) * size_t(minibatch_size(num_mini_batches));
+  rng.permutation(std::span<int>(indices_.data(), used));
+}
+
+template <class S>
+Minibatch<S> RolloutStorage<S>::make_minibatch(int num_mini_batches) const {
+  if (num_mini_batches < 1 || num_mini_batches > batch_size())
+    throw std::invalid_argument("rl::RolloutStorage: " + std::to_string(num_mini_batches) +
+                                " minibatches for a batch of " + std::to_string(batch_size()));
+  Minibatch<S> mb;
+  mb.size = minibatch_size(num_mini_batches);
+  mb.obs = MatX<S>::Zero(num_obs_, mb.size);
+  if (separate_critic_obs_) mb.critic_obs = MatX<S>::Zero(num_critic_obs_, mb.size);
+  mb.actions = MatX<S>::Zero(num_actions_, mb.size);
+  mb.old_mu = MatX<S>::Zero(num_actions_, mb.size);
+  mb.old_sigma = MatX<S>::Zero(num_actions_, mb.size);
+  for (VecX<S>* v : {&mb.old_log_prob, &mb.old_values, &mb.returns, &mb.advantages}) *v = VecX<S>::Zero(mb.size);
+  return mb;
+}
+
+template <class S>
+void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out) const {
+  const int size = minibatch_size(num_mini_batches);
+  if (i < 0 || i >= num_mini_batches || out.size != size || out.obs.rows() != num_obs_)
+    throw std::invalid_argument("rl::RolloutStorage::gather: minibatch " + std::to_string(i) + " of " +
+                                std::to_string(num_mini_batches) + " into a buffer of " + std::to_string(out.size));
+  const int* idx = indices_.data() + Eigen::Index(i) * size;
+  for (int j = 0; j < size; ++j) {
+    const int k = idx[j];
+    out.obs.col(j) = observations.col(k);
+    if (separate_critic_obs_) out.critic_obs.col(j) = critic_observations.col(k);
+    out.actions.col(j) = actions.col(k);
+    out.old_mu.col(j) = mu.col(k);
+    out.old_sigma.col(j) = sigma.col(k);
+    out.old_log_prob[j] = log_probs[k];
+    out.old_values[j] = values[k];
+    out.returns[j] = returns[k];
+    out.advantages[j] = advantages[k];
+  }
+}
+
+template struct Minibatch<float>;
+template struct Minibatch<double>;
+template class RolloutStorage<float>;
+template class RolloutStorage<double>;
+
+}  // namespace rl
