@@ -47,8 +47,9 @@ struct PpoConfig {
   double normalizer_eps = 1e-2;           // (x - mean) / (std + eps)
   int64_t normalizer_until = 100000000;   // stop updating after this many samples (rsl_rl runner: 1e8)
 
-  // threads of Eigen's matrix products (OpenMP); 0 leaves the process-wide setting alone
-  int num_threads = 2;
+  // threads of Eigen's matrix products (OpenMP, process-wide); 0 leaves the setting alone.
+  // 1 by default: measured faster here (see README of rl/ppo, herd_bench_ppo)
+  int num_threads = 1;
 };
 
 // throws std::invalid_argument naming the key and its value when a field is out of range

@@ -65,8 +65,8 @@ const S* Mlp<S>::forward(const S* in, int b) {
     // z = W x + b
     Y.noalias() = W * X;
     Y.colwise() += bias;
-    // elu(z) = z (z > 0), exp(z) - 1 (z <= 0), on hidden layers
-    if (l + 1 < num_layers()) Y.array() = (Y.array() > S(0)).select(Y.array(), Y.array().exp() - S(1));
+    // elu(z) = z (z > 0), exp(z) - 1 (z <= 0) = max(z, 0) + exp(min(z, 0)) - 1 (vectorizes; select does not)
+    if (l + 1 < num_layers()) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
     x = act_[l].data();
   }
   return x;
@@ -89,11 +89,12 @@ void Mlp<S>::backward(const S* in, const S* d_out, int b) {
     dW.noalias() += dZ * X.transpose();
     db.noalias() += dZ.rowwise().sum();
     if (l == 0) break;
-    // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0)
+    // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0),
+    // i.e. min(y, 0) + 1
     CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
     Eigen::Map<MatX<S>> dA(spare, n_in, b);
     dA.noalias() = W.transpose() * dZ;
-    dA.array() *= (X.array() > S(0)).select(S(1), X.array() + S(1));
+    dA.array() *= X.array().min(S(0)) + S(1);
     dz = spare;
     spare = (spare == delta_a_.data()) ? delta_b_.data() : delta_a_.data();
   }

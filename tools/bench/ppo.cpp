@@ -1,0 +1,76 @@
+// Google Benchmark of one PPO update (5 epochs x 4 minibatches) on 4096 envs x 24 steps:
+// rough ([512, 256, 128], obs 323) and flat ([128, 128, 128], obs 48) networks, 12 actions, 1 and 2 threads.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "rl/ppo/ppo.h"
+
+namespace {
+
+// fills the storage with a rollout of random observations and rewards (the env is not timed)
+void fill(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vector<float>& rew,
+          std::vector<uint8_t>& done) {
+  for (int t = 0; t < ppo.config().num_steps_per_env; ++t) {
+    for (float& x : obs) x = float(rng.normal());
+    ppo.act(obs.data(), nullptr, rng);
+    for (size_t j = 0; j < rew.size(); ++j) {
+      rew[j] = float(rng.normal());
+      done[j] = rng.uniform() < 0.02;
+    }
+    ppo.process_env_step(rew.data(), done.data(), done.data());
+  }
+  ppo.compute_returns(obs.data());
+}
+
+void BM_PpoUpdate(benchmark::State& state) {
+  const bool rough = state.range(0) == 1;
+  const int threads = int(state.range(1));
+  const int num_envs = 4096, num_obs = rough ? 323 : 48, num_actions = 12;
+  rl::PpoConfig cfg;
+  cfg.actor_hidden = cfg.critic_hidden = rough ? std::vector<int>{512, 256, 128} : std::vector<int>{128, 128, 128};
+  cfg.num_threads = threads;
+  rl::Ppo<float> ppo(cfg, num_envs, num_obs, 0, num_actions);
+  rl::Rng rng(1);
+  ppo.init(rng);
+  std::vector<float> obs(size_t(num_obs) * num_envs), rew(num_envs);
+  std::vector<uint8_t> done(num_envs);
+  for (auto _ : state) {
+    state.PauseTiming();
+    fill(ppo, rng, obs, rew, done);
+    state.ResumeTiming();
+    const rl::PpoStats st = ppo.update(rng);
+    benchmark::DoNotOptimize(st.value_loss);
+  }
+  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(rl::num_threads()) + " thread(s)");
+}
+
+void BM_PpoAct(benchmark::State& state) {
+  // one act() on 4096 envs (policy + value forward, sampling), storage recycled
+  const bool rough = state.range(0) == 1;
+  const int threads = int(state.range(1));
+  const int num_envs = 4096, num_obs = rough ? 323 : 48, num_actions = 12;
+  rl::PpoConfig cfg;
+  cfg.actor_hidden = cfg.critic_hidden = rough ? std::vector<int>{512, 256, 128} : std::vector<int>{128, 128, 128};
+  cfg.num_threads = threads;
+  rl::Ppo<float> ppo(cfg, num_envs, num_obs, 0, num_actions);
+  rl::Rng rng(1);
+  ppo.init(rng);
+  std::vector<float> obs(size_t(num_obs) * num_envs, 0.1f);
+  for (auto _ : state) {
+    if (ppo.storage().full()) ppo.storage().clear();
+    const float* a = ppo.act(obs.data(), nullptr, rng);
+    benchmark::DoNotOptimize(a);
+    ppo.storage().add_step();
+  }
+  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(rl::num_threads()) + " thread(s)");
+}
+
+}  // namespace
+
+BENCHMARK(BM_PpoUpdate)->ArgsProduct({{1, 0}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(1)
+    ->Repetitions(3)->ReportAggregatesOnly(true)->UseRealTime();
+BENCHMARK(BM_PpoAct)->ArgsProduct({{1, 0}, {1, 2}})->Unit(benchmark::kMillisecond)->Repetitions(3)
+    ->ReportAggregatesOnly(true)->UseRealTime();
+
+BENCHMARK_MAIN();
