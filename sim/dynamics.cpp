@@ -1,6 +1,7 @@
 #include "sim/dynamics.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -28,8 +29,20 @@ Workspace<S>::Workspace(const Model& m)
       IA(m.nbody),
       D(m.nbody),
       u(m.nbody),
-      M(static_cast<size_t>(m.nv) * m.nv),
-      qacc(m.nv) {}
+      qacc(m.nv) {
+#ifdef HERD_NAN_POISON
+  // scratch starts as NaN so that a read before a write shows (debug aid)
+  const S nan = S(std::numeric_limits<float>::quiet_NaN());
+  const Motion<S> mn{{nan, nan, nan}, {nan, nan, nan}};
+  const Force<S> fn{{nan, nan, nan}, {nan, nan, nan}};
+  for (int i = 0; i < m.nbody; ++i) {
+    a[i] = c[i] = mn;
+    f[i] = pA[i] = U[i] = fn;
+    D[i] = u[i] = nan;
+  }
+  for (S& x : qacc) x = nan;
+#endif
+}
 
 template <class S>
 void rnea(const Model& m, Workspace<S>& ws, const S* q, const S* v, const S* qacc, S* tau) {

@@ -59,7 +59,6 @@ struct Workspace {
   std::vector<Inertia<S>> Ic;      // composite rigid-body inertias (nbody)
   std::vector<SpatialMat<S>> IA;   // articulated-body inertias (nbody)
   std::vector<S> D, u;             // ABA's S^T U and tau - S^T p^A (nbody)
-  std::vector<S> M;                // nv x nv scratch for the convenience solves
   std::vector<S> qacc;             // nv scratch for the integrators
 };
 

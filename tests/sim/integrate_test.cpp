@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <vector>
 
@@ -15,6 +16,13 @@
 namespace {
 
 using sim::Model;
+
+// a value for RecordProperty in scientific notation
+std::string fmt_e(double x) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.3e", x);
+  return b;
+}
 
 using MjModelPtr = std::unique_ptr<mjModel, void (*)(mjModel*)>;
 using MjDataPtr = std::unique_ptr<mjData, void (*)(mjData*)>;
@@ -77,7 +85,7 @@ TEST(Integrate, EulerConvergesAtFirstOrder) {
     for (int i = 0; i < m.nq; ++i) e = std::max(e, std::fabs(q[i] - ref[0].q[i]));
     for (int i = 0; i < m.nv; ++i) e = std::max(e, std::fabs(v[i] - ref[0].v[i]) * T);
     err.push_back(e);
-    RecordProperty("error_n" + std::to_string(n), std::to_string(e));
+    RecordProperty("error_steps_" + std::to_string(n), fmt_e(e));
   }
   for (size_t k = 1; k < err.size(); ++k) {
     double ratio = err[k - 1] / err[k];

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +16,13 @@
 namespace {
 
 using sim::Model;
+
+// a value for RecordProperty in scientific notation
+std::string fmt_e(double x) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.3e", x);
+  return b;
+}
 using sim::reference::CvodeIntegrator;
 
 // zero torque
@@ -27,28 +35,34 @@ TEST(Cvode, ConservesEnergyWithoutGravity) {
   Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   m.gravity = {0, 0, 0};
   auto s = sim::test::random_state(m, 4, 2.0);
-  double e0 = sim::energy(m, s.q, s.v).kinetic;
+  double e0 = sim::energy(m, s.q, s.v).kinetic, worst = 0;
   CvodeIntegrator cv(m, s.q, s.v, passive);
   for (int k = 1; k <= 10; ++k) {
     auto x = cv.advance_to(1.0 * k);
     EXPECT_DOUBLE_EQ(x.t, 1.0 * k);
     auto e = sim::energy(m, x.q, x.v);
-    EXPECT_LE(std::fabs(e.kinetic + e.potential - e0), 1e-7 * e0) << "t = " << x.t;
+    worst = std::max(worst, std::fabs(e.kinetic + e.potential - e0) / e0);
   }
+  EXPECT_LE(worst, 1e-7);
+  RecordProperty("max_relative_energy_error", fmt_e(worst));
 }
 
-// with gravity the total energy is kept relative to the energy moved between its parts
+// with gravity (a falling, tumbling robot) the total energy is kept over 10 s relative to the energy
+// exchanged between its kinetic and potential parts
 TEST(Cvode, ConservesEnergyWithGravity) {
-  Model m = sim::test::random_tree(3, 7);
+  Model m = robot::load_urdf(robot::anymal_d_urdf_path());
   auto s = sim::test::random_state(m, 6, 2.0);
   auto e0 = sim::energy(m, s.q, s.v);
+  double worst = 0;
   CvodeIntegrator cv(m, s.q, s.v, passive);
   for (int k = 1; k <= 10; ++k) {
-    auto x = cv.advance_to(0.2 * k);
+    auto x = cv.advance_to(1.0 * k);
     auto e = sim::energy(m, x.q, x.v);
     double scale = std::fabs(e0.kinetic) + std::fabs(e0.potential) + std::fabs(e.kinetic) + std::fabs(e.potential);
-    EXPECT_LE(std::fabs(e.kinetic + e.potential - e0.kinetic - e0.potential), 1e-7 * scale) << "t = " << x.t;
+    worst = std::max(worst, std::fabs(e.kinetic + e.potential - e0.kinetic - e0.potential) / scale);
   }
+  EXPECT_LE(worst, 1e-7);
+  RecordProperty("max_relative_energy_error", fmt_e(worst));
 }
 
 // a single free body with its centre of mass at the origin: the origin falls as p0 + v0 t + g t^2 / 2
