@@ -18,12 +18,17 @@ double normal(Pcg32& rng) {
 Bandit::Bandit(BanditConfig config) : config_(std::move(config)) {
   const int n = num_tasks();
   if (n < 1) throw std::invalid_argument("bandit: no tasks");
+  if (!(config_.transfer >= 0.0 && config_.transfer <= 1.0))
+    throw std::invalid_argument("bandit: transfer = " + std::to_string(config_.transfer) + ", needs [0, 1]");
   for (int t = 0; t < n; ++t) {
     const BanditTask& b = config_.tasks[t];
     if (!(b.width > 0.0) || !std::isfinite(b.onset) || !(b.r_max > b.r_min))
       throw std::invalid_argument("bandit task " + std::to_string(t) + " ('" + b.name + "'): needs width > 0, r_max > r_min");
     if (b.prerequisite >= n || b.prerequisite == t || b.prerequisite < -1)
       throw std::invalid_argument("bandit task " + std::to_string(t) + ": bad prerequisite " + std::to_string(b.prerequisite));
+    for (int m : b.neighbours)
+      if (m < 0 || m >= n || m == t)
+        throw std::invalid_argument("bandit task " + std::to_string(t) + ": bad neighbour " + std::to_string(m));
   }
   units_.assign(static_cast<std::size_t>(n), 0.0);
   unlocked_.assign(static_cast<std::size_t>(n), 0);
@@ -49,10 +54,14 @@ double Bandit::mean_abs_gae(int t, Pcg32& rng) const {
   return (b.r_max - b.r_min) * std::abs(competence(t) - lagged) + std::abs(config_.noise_sd * normal(rng)) / 10.0;
 }
 
-void Bandit::train(const std::vector<long>& episodes) {
+void Bandit::train(const std::vector<double>& units) {
   const int n = num_tasks();
+  if (static_cast<int>(units.size()) != n)
+    throw std::invalid_argument("bandit: train() with " + std::to_string(units.size()) + " tasks, expected " + std::to_string(n));
   for (int t = 0; t < n; ++t) {
-    if (unlocked_[t]) units_[t] += static_cast<double>(episodes[t]);
+    double gained = units[t];
+    for (int m : config_.tasks[t].neighbours) gained += config_.transfer * units[m];
+    if (unlocked_[t]) units_[t] += gained;
     units_[t] = std::max(0.0, units_[t] - config_.forget);
   }
   for (int t = 0; t < n; ++t) {
@@ -66,32 +75,46 @@ BanditRun run_bandit(Curriculum& cur, Bandit& bandit, const BanditRunConfig& rc)
   if (cur.space().num_tasks() != n)
     throw std::invalid_argument("run_bandit: the curriculum has " + std::to_string(cur.space().num_tasks()) +
                                 " tasks, the bandit " + std::to_string(n));
+  if (rc.episodes_per_iteration < 1 || rc.episode_iterations < 1 || rc.iterations < 0)
+    throw std::invalid_argument("run_bandit: needs episodes_per_iteration >= 1, episode_iterations >= 1");
   Pcg32 rng(rc.seed, 0x5eed);
   BanditRun run;
   run.master_iteration.assign(static_cast<std::size_t>(n), -1);
   run.episodes.assign(static_cast<std::size_t>(n), 0);
-  std::vector<long> count(static_cast<std::size_t>(n));
   const bool plr = cur.strategy() == StrategyKind::Plr;
-  long total = 0, unlearnable = 0;
+  // envs with staggered episode ends: env i first finishes after 1 + i % D iterations
+  const int D = rc.episode_iterations;
+  const int envs = rc.episodes_per_iteration * D;
+  std::vector<int> task(static_cast<std::size_t>(envs)), left(static_cast<std::size_t>(envs));
+  for (int i = 0; i < envs; ++i) {
+    task[i] = cur.sample_task();
+    left[i] = 1 + i % D;
+  }
+  std::vector<double> units(static_cast<std::size_t>(n));
+  double total = 0.0, unlearnable = 0.0;
   for (int k = 0; k < rc.iterations; ++k) {
     if (rc.record) run.history.push_back(cur.distribution());
     for (int t = 0; t < n; ++t)
       if (run.master_iteration[t] >= 0) run.min_mastered_prob = std::min(run.min_mastered_prob, cur.distribution()[t]);
-    // this iteration's finished episodes, rewards at the competence before the PPO update
-    std::fill(count.begin(), count.end(), 0);
-    for (int e = 0; e < rc.episodes_per_iteration; ++e) {
-      const int t = cur.sample_task();
+    // the rollout: every env collects 1 / D units on its task; finished episodes report at the
+    // competence before this iteration's update, then their envs reset onto a freshly drawn task
+    std::fill(units.begin(), units.end(), 0.0);
+    for (int i = 0; i < envs; ++i) {
+      const int t = task[i];
+      units[t] += 1.0 / D;
+      total += 1.0 / D;
+      if (!bandit.config().tasks[t].learnable) unlearnable += 1.0 / D;
+      if (--left[i] > 0) continue;
       const double r = bandit.reward(t, rng);
       if (plr)
         cur.add_episode(t, r, bandit.mean_abs_gae(t, rng));
       else
         cur.add_episode(t, r);
-      count[t] += 1;
       run.episodes[t] += 1;
-      total += 1;
-      unlearnable += !bandit.config().tasks[t].learnable;
+      task[i] = cur.sample_task();
+      left[i] = D;
     }
-    bandit.train(count);
+    bandit.train(units);
     cur.end_iteration();
     bool all = true;
     for (int t = 0; t < n; ++t) {
@@ -100,7 +123,7 @@ BanditRun run_bandit(Curriculum& cur, Bandit& bandit, const BanditRunConfig& rc)
     }
     if (all && run.all_mastered_iteration < 0) run.all_mastered_iteration = k;
   }
-  run.unlearnable_share = total ? static_cast<double>(unlearnable) / total : 0.0;
+  run.unlearnable_share = total > 0.0 ? unlearnable / total : 0.0;
   for (int t = 0; t < n; ++t) run.final_competence.push_back(bandit.competence(t));
   return run;
 }
@@ -132,7 +155,7 @@ BanditConfig ladder_scenario() {
   return c;
 }
 
-BanditConfig grid_scenario(const TaskSpace& s) {
+BanditConfig grid_scenario(const TaskSpace& s, double transfer) {
   const int vx = s.dim_index("vx"), wz = s.dim_index("wz"), terrain = s.dim_index("terrain"),
             level = s.dim_index("level");
   const int nvx = s.dim_size(vx), nwz = s.dim_size(wz), nl = s.dim_size(level);
@@ -140,6 +163,7 @@ BanditConfig grid_scenario(const TaskSpace& s) {
   const double terrain_weight[] = {1.2, 1.0, 0.6, 0.8, 0.4};
   const int nterrain = s.dim_size(terrain);
   BanditConfig c;
+  c.transfer = transfer;
   std::vector<double> difficulty(static_cast<std::size_t>(s.num_tasks()));
   for (int t = 0; t < s.num_tasks(); ++t) {
     const double dv = static_cast<double>(s.coordinate(t, vx)) / std::max(1, nvx - 1);
@@ -161,7 +185,15 @@ BanditConfig grid_scenario(const TaskSpace& s) {
     if (cell[vx] >= 3) {
       cell[vx] -= 1;
       b.prerequisite = s.task_id(cell);
+      cell[vx] += 1;
     }
+    // neighbours: one step along vx, wz or level, same terrain
+    for (int d : {vx, wz, level})
+      for (int step : {-1, 1}) {
+        std::vector<int> m = cell;
+        m[d] += step;
+        if (m[d] >= 0 && m[d] < s.dim_size(d)) b.neighbours.push_back(s.task_id(m));
+      }
     c.tasks.push_back(b);
   }
   return c;

@@ -159,10 +159,16 @@ void validate(const CurriculumConfig& c, const TaskSpace& space) {
   validate(c.estimator, "curriculum.estimator");
 }
 
+// the config is checked before any member is built from it
+int Curriculum::validated_num_tasks(const TaskSpace& space, const CurriculumConfig& config) {
+  validate(config, space);
+  return space.num_tasks();
+}
+
 Curriculum::Curriculum(TaskSpace space, CurriculumConfig config)
     : space_(std::move(space)),
       config_(std::move(config)),
-      reward_((validate(config_, space_), space_.num_tasks()), config_.estimator),
+      reward_(validated_num_tasks(space_, config_), config_.estimator),
       gae_(space_.num_tasks(), config_.estimator),
       rng_(config_.seed) {
   strategy_.kind = strategy_from_name(config_.strategy);

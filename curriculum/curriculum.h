@@ -28,7 +28,7 @@ struct CurriculumConfig {
   std::string strategy = "lp";  // lp | alp | plr | lrpc | sc | uniform
   double beta = 1.0;            // softmax temperature (units of the score: episodic reward for lp/alp/lrpc)
   double floor = 0.1;           // probability mass mixed in uniformly, so no task starves
-  int stage_length = 10;        // PPO iterations per curriculum stage
+  int stage_length = 5;         // PPO iterations per curriculum stage
   EstimatorConfig estimator;    // how R_j is estimated from few episodes, and unsampled tasks
   ScConfig sc;                  // SC's schedule
   std::uint64_t seed = 1;       // task sampling and command RNG
@@ -84,6 +84,7 @@ class Curriculum {
 
  private:
   void update_distribution();
+  static int validated_num_tasks(const TaskSpace& space, const CurriculumConfig& config);
 
   TaskSpace space_;
   CurriculumConfig config_;

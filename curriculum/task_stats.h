@@ -26,7 +26,7 @@ struct EstimatorConfig {
   EstimatorKind kind = EstimatorKind::Ema;
   double ema_alpha = 0.5;  // ema: weight of the newest stage, in (0, 1]
   int window = 16;         // window: values kept per task, >= 1
-  UnsampledPolicy unsampled = UnsampledPolicy::Hold;
+  UnsampledPolicy unsampled = UnsampledPolicy::Carry;
 };
 
 // names as configs spell them; the parsers throw std::invalid_argument naming the value

@@ -1,7 +1,9 @@
 // The defaults sweep of curriculum/README.md: LP-ACRL's open parameters (beta, floor, stage length,
 // estimator, unsampled-task policy) and the baselines on the synthetic bandit (curriculum/bandit.h).
 // A measurement tool, not a benchmark of speed and not a test:
-//   herd_bench_curriculum_sweep [--scenario ladder|grid|all] [--seeds N] [--part beta|stage|baselines|all]
+//   herd_bench_curriculum_sweep [--scenario ladder|grid|grid-transfer|all] [--seeds N] [--part beta|stage|baselines|all]
+//                               [--episode-iterations D]   (1: episodes end every iteration; 42: 1000-step
+//                                                           episodes at 24 steps per iteration)
 // prints markdown tables; every row is the mean over N seeds (curriculum seed s, bandit noise seed s).
 #include <cmath>
 #include <cstdio>
@@ -40,14 +42,16 @@ Scenario ladder() {
   return {"ladder", TaskSpace(c), ladder_scenario(), 2000};
 }
 
-Scenario grid() {
+Scenario grid(double transfer) {
   TaskSpace s(experiment_c_config());
-  return {"grid", s, grid_scenario(s), 3000};
+  return {transfer > 0.0 ? "grid-transfer" : "grid", s, grid_scenario(s, transfer), 3000};
 }
+
+int g_episode_iterations = 1;
 
 Row run(const Scenario& sc, const CurriculumConfig& base, int seeds) {
   Row row;
-  const bool is_grid = sc.name == "grid";
+  const bool is_grid = sc.name != "ladder";
   int learnable = 0;
   for (const BanditTask& t : sc.bandit.tasks) learnable += t.learnable;
   for (int s = 0; s < seeds; ++s) {
@@ -57,6 +61,7 @@ Row run(const Scenario& sc, const CurriculumConfig& base, int seeds) {
     Bandit bandit(sc.bandit);
     BanditRunConfig rc;
     rc.iterations = sc.iterations;
+    rc.episode_iterations = g_episode_iterations;
     rc.seed = 77 + static_cast<std::uint64_t>(s);
     const BanditRun r = run_bandit(cur, bandit, rc);
     int t_all = is_grid ? iteration_to_master_fraction(r, sc.bandit, 0.9) : r.all_mastered_iteration;
@@ -84,7 +89,7 @@ Row run(const Scenario& sc, const CurriculumConfig& base, int seeds) {
 }
 
 void header(const Scenario& sc) {
-  const char* all = sc.name == "grid" ? "iters to 90%" : "iters to all";
+  const char* all = sc.name != "ladder" ? "iters to 90%" : "iters to all";
   std::printf("| %-44s | %s | iters to 50%% | never | unlearnable share | min mastered p x N | mastered at end |\n",
               "config", all);
   std::printf("|---|---|---|---|---|---|---|\n");
@@ -119,22 +124,27 @@ int main(int argc, char** argv) {
     if (a == "--scenario" && i + 1 < argc) which = argv[++i];
     else if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
     else if (a == "--part" && i + 1 < argc) part = argv[++i];
+    else if (a == "--episode-iterations" && i + 1 < argc) g_episode_iterations = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: %s [--scenario ladder|grid|all] [--seeds N] [--part beta|stage|baselines|all]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--scenario ladder|grid|grid-transfer|all] [--seeds N] [--part beta|stage|baselines|all] "
+                   "[--episode-iterations D]\n",
+                   argv[0]);
       return 2;
     }
   }
-  if (seeds < 1) {
-    std::fprintf(stderr, "--seeds must be >= 1\n");
+  if (seeds < 1 || g_episode_iterations < 1) {
+    std::fprintf(stderr, "--seeds and --episode-iterations must be >= 1\n");
     return 2;
   }
   std::vector<Scenario> scenarios;
   if (which == "ladder" || which == "all") scenarios.push_back(ladder());
-  if (which == "grid" || which == "all") scenarios.push_back(grid());
+  if (which == "grid" || which == "all") scenarios.push_back(grid(0.0));
+  if (which == "grid-transfer" || which == "all") scenarios.push_back(grid(0.2));
   const CurriculumConfig defaults;  // the README's defaults: every sweep varies one group around them
   for (const Scenario& sc : scenarios) {
-    std::printf("\n### %s (%d tasks, %d iterations, 100 episodes per iteration, %d seeds)\n\n", sc.name.c_str(),
-                sc.space.num_tasks(), sc.iterations, seeds);
+    std::printf("\n### %s (%d tasks, %d iterations, 100 episodes per iteration lasting %d iterations, %d seeds)\n\n",
+                sc.name.c_str(), sc.space.num_tasks(), sc.iterations, g_episode_iterations, seeds);
     header(sc);
     if (part == "beta" || part == "all") {
       for (double beta : {0.1, 0.3, 1.0, 3.0})
