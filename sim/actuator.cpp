@@ -1,6 +1,6 @@
-#include "robot/actuator.h"
+#include "sim/actuator.h"
 
-namespace robot {
+namespace sim {
 
 template <class S>
 void dc_motor_torques(const DcMotorParams& p, int n, const S* q_target, const S* q, const S* qdot, S* tau) {
@@ -12,4 +12,4 @@ template void dc_motor_torques<double>(const DcMotorParams&, int, const double*,
 template void dc_motor_torques<float>(const DcMotorParams&, int, const float*, const float*, const float*,
                                       float*);
 
-}  // namespace robot
+}  // namespace sim

@@ -1,0 +1,255 @@
+// The contact solve: velocity-level time stepping with Coulomb friction by projected Gauss-Seidel.
+//
+// Time stepping (Stewart & Trinkle, "An implicit time-stepping scheme for rigid body dynamics with
+// inelastic collisions and Coulomb friction", IJNME 1996; Anitescu & Potra, "Formulating dynamic
+// multi-rigid-body contact problems with friction as solvable linear complementarity problems",
+// Nonlinear Dynamics 1997): impulses instead of forces, one velocity update per step,
+//   M (v+ - v) = dt (tau - bias) + J^T lambda,   q+ = q (+) dt v+   (semi-implicit Euler)
+// so with v* = v + dt M^-1 (tau - bias) and the Delassus matrix A = J M^-1 J^T the contact-space
+// velocity is  w = J v+ = b + A lambda,  b = J v*.
+//
+// Rows: 3 per slot, the contact normal n (terrain toward body) and two tangents t1, t2; J_p is the
+// point Jacobian of the body's material point at the contact point p in v's coordinates (MuJoCo's
+// mj_jac): with r = p - p_base, for a direction d
+//   base linear (world):  d,    base angular (base frame):  R^T (r x d),
+//   revolute joint i (world axis a at origin o):  a . ((p - o) x d),   prismatic:  a . d.
+//
+// Conditions per active slot (no restitution):
+//   lambda_n >= 0,  w_n - target >= 0,  lambda_n (w_n - target) = 0
+//   |lambda_t| <= mu lambda_n, and w_t = 0 while inside the cone (stick), lambda_t on its rim otherwise
+// Normal target (drift correction, Catto, "Iterative dynamics with temporal coherence", GDC 2005:
+// Baumgarte's bias with a slop; speculative contacts for gaps, Catto GDC 2013, Box2D's b2_speculative):
+//   target = erp max(depth - slop, 0) / dt   for depth >= 0 (penetrating)
+//   target = depth / dt                       for depth < 0 (a gap: approach by at most the gap)
+//
+// Friction model: the Coulomb cone (a disc of radius mu lambda_n per slot), not a pyramid. The cone
+// is isotropic (the stick/slide threshold tan(theta) = mu holds in every direction; a pyramid's
+// edges allow sqrt(2) mu along its diagonals). Per slot the tangent pair is solved as one 2x2 block
+// constrained to the disc exactly (disc_minimizer: a fixed number of Newton steps on the secular
+// equation, branch-free), so that a sliding contact's impulse opposes its slip velocity (maximal
+// dissipation, as MuJoCo's elliptic-cone PGS which minimizes each contact's subproblem); a final
+// radial clamp keeps |lambda_t| <= mu lambda_n exactly.
+//
+// PGS (Gauss-Seidel on the LCP with projection, Cottle, Pang & Stone 1992, sec. 5.2; Erleben,
+// "Velocity-based shock propagation", 2007): sweeps over the slots in order; for slot k
+//   lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
+//   lambda_t <- argmin_{|x| <= mu lambda_n} 1/2 x^T A_tt x + (w_t - A_tt lambda_t)^T x
+// (w recomputed from the current lambda for each row)
+// a fixed number of sweeps (no early exit: one code path for every lane), warm-started with the
+// previous step's impulse of the slot projected onto the new contact basis (stored in the world frame).
+// Inactive slots have zero rows; their impulses are held at 0 by masks.
+#include "sim/contact_solver.h"
+
+namespace sim {
+
+template <class S>
+void tangent_basis(const Vec3<S>& n, Vec3<S>& t1, Vec3<S>& t2) {
+  // helper axis a = ex, or ey when n is within ~53 degrees of ex; t1 = a - (a.n) n normalized
+  Mask<S> use_x = abs(n.x) < S(0.6);
+  Vec3<S> a{select(use_x, S(1), S(0)), select(use_x, S(0), S(1)), S(0)};
+  Vec3<S> t = a - dot(a, n) * n;
+  t1 = (S(1) / sqrt(dot(t, t))) * t;
+  t2 = cross(n, t1);
+}
+
+template <class S>
+void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* c, int nslot, Vec3<S>* t1,
+                      Vec3<S>* t2, S* J) {
+  const int nv = m.nv;
+  const Pose<S>& X0 = k.X_world[0];
+  for (int s = 0; s < nslot; ++s) {
+    S* row[3] = {J + (3 * s) * nv, J + (3 * s + 1) * nv, J + (3 * s + 2) * nv};
+    for (int r = 0; r < 3; ++r)
+      for (int i = 0; i < nv; ++i) row[r][i] = S(0);
+    tangent_basis(c[s].n, t1[s], t2[s]);
+    if (c[s].body < 0) continue;  // an empty slot has no body (an int, not an S value)
+    // directions masked by the slot's activity
+    const S on = select(c[s].active, S(1), S(0));
+    const Vec3<S> d[3] = {on * c[s].n, on * t1[s], on * t2[s]};
+    const Vec3<S>& p = c[s].p;
+    const Vec3<S> r = p - X0.p;
+    for (int q = 0; q < 3; ++q) {
+      // base: linear (world) d, angular (base frame) R^T (r x d)
+      Vec3<S> ang = mul_t(X0.R, cross(r, d[q]));
+      row[q][0] = d[q].x, row[q][1] = d[q].y, row[q][2] = d[q].z;
+      row[q][3] = ang.x, row[q][4] = ang.y, row[q][5] = ang.z;
+    }
+    // the joints on the path from the body to the base
+    for (int i = c[s].body; i > 0; i = m.body_parent[i]) {
+      const Pose<S>& Xi = k.X_world[i];
+      const Vec3<S> a = Xi.R * k.tree.axis[i];
+      const Vec3<S> po = p - Xi.p;
+      const bool prismatic = k.tree.type[i] == JointType::Prismatic;
+      for (int q = 0; q < 3; ++q) row[q][5 + i] = prismatic ? dot(a, d[q]) : dot(a, cross(po, d[q]));
+    }
+  }
+}
+
+template <class S>
+void delassus(const Model& m, const Workspace<S>& ws, const S* LD, int nrow, const S* J, S* MinvJt, S* A) {
+  const int nv = m.nv;
+  // MinvJt_r = M^-1 J_r^T by the tree-sparse LTDL solve (Featherstone 2008, Table 6.4)
+  for (int r = 0; r < nrow; ++r) {
+    S* y = MinvJt + r * nv;
+    for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
+    ltdl_solve(m, ws, LD, y);
+  }
+  // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored)
+  for (int r = 0; r < nrow; ++r)
+    for (int s = r; s < nrow; ++s) {
+      S a = S(0);
+      for (int i = 0; i < nv; ++i) a = a + J[r * nv + i] * MinvJt[s * nv + i];
+      A[r * nrow + s] = a;
+      A[s * nrow + r] = a;
+    }
+}
+
+namespace {
+
+// w_r = b_r + sum_j A_rj lambda_j, the contact-space velocity of row r at the current impulses
+template <class S>
+inline S row_velocity(int nrow, const S* A, const S* b, const S* lambda, int r) {
+  S w = b[r];
+  const S* a = A + r * nrow;
+  for (int j = 0; j < nrow; ++j) w = w + a[j] * lambda[j];
+  return w;
+}
+
+// argmin over |x| <= r of 1/2 x^T B x + c^T x for the 2x2 block B = [a11 a12; a12 a22] (the friction
+// subproblem of one slot with the other impulses fixed; c = its tangential velocity without its own
+// friction). On the rim the KKT condition is (B + g 1) x = -c with g >= 0 and |x| = r: g by a fixed
+// number of Newton steps on 1/|x(g)| - 1/r from g = 0 (More & Sorensen 1983, the trust-region
+// subproblem), clamped at g >= 0 so an interior minimizer keeps g = 0; then the radial clamp.
+// The velocity after the update, B x + c = -g x, opposes the impulse: maximal dissipation. (A radial
+// projection of the unconstrained x instead is not the minimizer when B is anisotropic and lets a
+// sliding box accelerate ~15% too fast.)
+template <class S>
+inline void disc_minimizer(const S& a11, const S& a12, const S& a22, const S& c1, const S& c2, const S& r, S& x1,
+                           S& x2) {
+  const S inv_r = S(1) / max(r, S(1e-12));
+  S g = S(0);
+  for (int it = 0; it < 6; ++it) {
+    const S b11 = a11 + g, b22 = a22 + g;
+    const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
+    const S y1 = -(b22 * c1 - a12 * c2) / det, y2 = -(b11 * c2 - a12 * c1) / det;
+    // y^T B^-1 y
+    const S q = (b22 * y1 * y1 - S(2) * a12 * y1 * y2 + b11 * y2 * y2) / det;
+    const S n2 = y1 * y1 + y2 * y2;
+    const S n = sqrt(n2);
+    // Newton on phi(g) = 1/|y| - 1/r: g -= phi / phi', phi' = y^T B^-1 y / |y|^3
+    g = max(S(0), g + n2 * (n * inv_r - S(1)) / max(q, tiny<S>()));
+  }
+  const S b11 = a11 + g, b22 = a22 + g;
+  const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
+  x1 = -(b22 * c1 - a12 * c2) / det;
+  x2 = -(b11 * c2 - a12 * c1) / det;
+  const S scale = min(S(1), r / max(sqrt(x1 * x1 + x2 * x2), tiny<S>()));
+  x1 = scale * x1;
+  x2 = scale * x2;
+}
+
+}  // namespace
+
+template <class S>
+S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, const S& mu, int iterations,
+      S* lambda) {
+  const int nrow = 3 * nslot;
+  S change2 = S(0);
+  for (int it = 0; it < iterations; ++it) {
+    change2 = S(0);
+    for (int s = 0; s < nslot; ++s) {
+      const Mask<S> on = c[s].active;
+      const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
+      // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
+      const S wn = row_velocity(nrow, A, b, lambda, rn);
+      const S ann = max(A[rn * nrow + rn], tiny<S>());
+      const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann), S(0));
+      const S dn = ln - lambda[rn];
+      lambda[rn] = ln;
+      // tangent block: the exact minimizer of the slot's quadratic over the disc |lambda_t| <= mu lambda_n
+      const S w1 = row_velocity(nrow, A, b, lambda, r1);
+      const S w2 = row_velocity(nrow, A, b, lambda, r2);
+      const S a11 = A[r1 * nrow + r1], a12 = A[r1 * nrow + r2], a22 = A[r2 * nrow + r2];
+      S l1, l2;
+      disc_minimizer(a11, a12, a22, w1 - a11 * lambda[r1] - a12 * lambda[r2],
+                     w2 - a12 * lambda[r1] - a22 * lambda[r2], mu * ln, l1, l2);
+      l1 = select(on, l1, S(0));
+      l2 = select(on, l2, S(0));
+      const S d1 = l1 - lambda[r1], d2 = l2 - lambda[r2];
+      lambda[r1] = l1;
+      lambda[r2] = l2;
+      change2 = change2 + dn * dn + d1 * d1 + d2 * d2;
+    }
+  }
+  return sqrt(change2);
+}
+
+template <class S>
+void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, const Params<S>& p, State<S>& s,
+                    StepWorkspace<S>& ws) {
+  const int nv = m.nv, nslot = ws.nslot, nrow = ws.nrow;
+  const Contact<S>* c = ws.contacts.data();
+  // rows and the Delassus matrix
+  contact_jacobian(m, ws.dyn.kin, c, nslot, ws.t1.data(), ws.t2.data(), ws.J.data());
+  delassus(m, ws.dyn, ws.M.data(), nrow, ws.J.data(), ws.MinvJt.data(), ws.A.data());
+  // b = J v*
+  for (int r = 0; r < nrow; ++r) {
+    S a = S(0);
+    for (int i = 0; i < nv; ++i) a = a + ws.J[r * nv + i] * ws.vstar[i];
+    ws.b[r] = a;
+  }
+  const S inv_dt = S(1) / dt, erp(sp.erp), slop(sp.slop);
+  for (int k = 0; k < nslot; ++k) {
+    // normal target: Baumgarte bias beyond the slop, or the speculative gap
+    const S d = c[k].depth;
+    const S push = erp * max(d - slop, S(0)) * inv_dt;
+    ws.target[k] = select(c[k].active, select(d >= S(0), push, d * inv_dt), S(0));
+    // warm start: the stored world impulse in the new basis, clamped into the cone
+    const Vec3<S> P{s.impulse[3 * k], s.impulse[3 * k + 1], s.impulse[3 * k + 2]};
+    const S ln = select(c[k].active, max(dot(P, c[k].n), S(0)), S(0));
+    S l1 = dot(P, ws.t1[k]), l2 = dot(P, ws.t2[k]);
+    const S scale = min(S(1), p.mu * ln / max(sqrt(l1 * l1 + l2 * l2), tiny<S>()));
+    ws.lambda[3 * k] = ln;
+    ws.lambda[3 * k + 1] = select(c[k].active, l1 * scale, S(0));
+    ws.lambda[3 * k + 2] = select(c[k].active, l2 * scale, S(0));
+  }
+  ws.residual = pgs(c, nslot, ws.A.data(), ws.b.data(), ws.target.data(), p.mu, sp.iterations, ws.lambda.data());
+  // v+ = v* + M^-1 J^T lambda
+  for (int i = 0; i < nv; ++i) s.v[i] = ws.vstar[i];
+  for (int r = 0; r < nrow; ++r) {
+    const S l = ws.lambda[r];
+    const S* y = ws.MinvJt.data() + r * nv;
+    for (int i = 0; i < nv; ++i) s.v[i] = s.v[i] + l * y[i];
+  }
+  // impulses (world) for the next warm start; forces = impulse / dt per slot and per body
+  for (int b = 0; b < m.nbody; ++b) ws.body_force[b] = zero3<S>();
+  for (int k = 0; k < nslot; ++k) {
+    const S ln = ws.lambda[3 * k], l1 = ws.lambda[3 * k + 1], l2 = ws.lambda[3 * k + 2];
+    const Vec3<S> P = ln * c[k].n + l1 * ws.t1[k] + l2 * ws.t2[k];
+    s.impulse[3 * k] = P.x, s.impulse[3 * k + 1] = P.y, s.impulse[3 * k + 2] = P.z;
+    ws.slot_force[k] = inv_dt * P;
+    ws.normal_force[k] = inv_dt * ln;
+    if (c[k].body >= 0) ws.body_force[c[k].body] += ws.slot_force[k];
+  }
+}
+
+template void tangent_basis<double>(const Vec3<double>&, Vec3<double>&, Vec3<double>&);
+template void tangent_basis<float>(const Vec3<float>&, Vec3<float>&, Vec3<float>&);
+template void contact_jacobian<double>(const Model&, const Kinematics<double>&, const Contact<double>*, int,
+                                       Vec3<double>*, Vec3<double>*, double*);
+template void contact_jacobian<float>(const Model&, const Kinematics<float>&, const Contact<float>*, int,
+                                      Vec3<float>*, Vec3<float>*, float*);
+template void delassus<double>(const Model&, const Workspace<double>&, const double*, int, const double*,
+                               double*, double*);
+template void delassus<float>(const Model&, const Workspace<float>&, const float*, int, const float*, float*,
+                              float*);
+template double pgs<double>(const Contact<double>*, int, const double*, const double*, const double*,
+                            const double&, int, double*);
+template float pgs<float>(const Contact<float>*, int, const float*, const float*, const float*, const float&,
+                          int, float*);
+template void solve_contacts<double>(const Model&, const ContactSolverParams&, const double&,
+                                     const Params<double>&, State<double>&, StepWorkspace<double>&);
+template void solve_contacts<float>(const Model&, const ContactSolverParams&, const float&, const Params<float>&,
+                                    State<float>&, StepWorkspace<float>&);
+
+}  // namespace sim
