@@ -69,8 +69,11 @@ void stage_integrate(const Model& m, const SimParams& sp, State<S>& s);
 
 // one step with the contacts already in ws.contacts: every stage but detection. The caller runs
 // stage_kinematics (or its own forward kinematics) on s.q, fills ws.contacts for that q (e.g. a test's
-// own plane contacts), then calls this. The full step with terrain detection, step(..., const
-// Heightfield&, ...), joins this header when sim/collision.h (detect_contacts) lands.
+// own plane contacts), then calls this. The full step with terrain detection joins this header when
+// sim/collision.h lands, as
+//   step(const Model&, const SimParams&, const ContactLayout&, const Heightfield&, const Params<S>&,
+//        State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S* u)
+// (the same stages with detect_contacts between kinematics and mass).
 template <class S>
 void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p, State<S>& s,
                          StepWorkspace<S>& ws, Drive drive, const S* u);
