@@ -128,7 +128,7 @@ template <class S>
 void ltdl_factor(const Model& m, const Workspace<S>& ws, S* M) {
   const int nv = m.nv;
   const std::vector<int>& lambda = ws.dof_parent;
-  // H = L^T D L, visiting only the ancestors of each dof (Featherstone 2008, Table 6.3)
+  // H = L^T D L, visiting only the ancestors of each dof (Featherstone 2008, sec. 6.5)
   for (int k = nv - 1; k >= 0; --k) {
     S inv = S(1) / M[k * nv + k];
     for (int i = lambda[k]; i != -1; i = lambda[i]) {
@@ -143,7 +143,7 @@ template <class S>
 void ltdl_solve(const Model& m, const Workspace<S>& ws, const S* LD, S* b) {
   const int nv = m.nv;
   const std::vector<int>& lambda = ws.dof_parent;
-  // x = L^-1 D^-1 L^-T b (Featherstone 2008, Table 6.4)
+  // x = L^-1 D^-1 L^-T b (Featherstone 2008, sec. 6.5)
   for (int i = nv - 1; i >= 0; --i)
     for (int j = lambda[i]; j != -1; j = lambda[j]) b[j] = b[j] - LD[i * nv + j] * b[i];
   for (int i = 0; i < nv; ++i) b[i] = b[i] / LD[i * nv + i];

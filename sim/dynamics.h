@@ -71,12 +71,12 @@ void rnea(const Model& m, Workspace<S>& ws, const S* q, const S* v, const S* qac
 template <class S>
 void crba(const Model& m, Workspace<S>& ws, const S* q, S* M);
 
-// tree-sparse factorization M = L^T D L in place (Featherstone 2008, sec. 6.5, Table 6.3): L's
+// tree-sparse factorization M = L^T D L in place (Featherstone 2008, sec. 6.5): L's
 // strict lower part and D on the diagonal overwrite M's lower triangle; uses ws.dof_parent
 template <class S>
 void ltdl_factor(const Model& m, const Workspace<S>& ws, S* M);
 
-// solve M x = b with the factor of ltdl_factor; b (nv) is overwritten by x (Featherstone 2008, Table 6.4)
+// solve M x = b with the factor of ltdl_factor; b (nv) is overwritten by x (Featherstone 2008, sec. 6.5)
 template <class S>
 void ltdl_solve(const Model& m, const Workspace<S>& ws, const S* LD, S* b);
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 namespace {
 
@@ -152,8 +153,12 @@ TEST(Spatial, FloatAgreesWithDouble) {
   Inertia<float> If{float(I.m), fv(I.h), {}};
   for (int i = 0; i < 9; ++i) If.Io.m[i] = float(I.Io.m[i]);
   Force<float> ff = inertia_to_parent(fx(x), If) * Motion<float>{fv(mp.ang), fv(mp.lin)};
-  EXPECT_NEAR(ff.ang.x, fd.ang.x, 1e-5);
-  EXPECT_NEAR(ff.lin.z, fd.lin.z, 1e-5);
+  auto near3 = [](const Vec3<float>& f, const Vec3<double>& d) {
+    for (auto [x, y] : {std::pair{f.x, d.x}, std::pair{f.y, d.y}, std::pair{f.z, d.z}})
+      EXPECT_NEAR(x, y, 1e-5 * std::max(1.0, std::fabs(y)));
+  };
+  near3(ff.ang, fd.ang);
+  near3(ff.lin, fd.lin);
 }
 
 }  // namespace
