@@ -22,7 +22,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 # no FMA contraction: the scalar float path and the lanes must agree bit for bit
 add_compile_options(-ffp-contract=off -Wall -Wextra)
 if(HERD_SIMD STREQUAL "avx512")
-  add_compile_options(-mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma -mbmi2)
+  # -mprefer-vector-width=256: GCC 12.2's SLP vectorizer at 512 bits miscompiles constant arrays with
+  # a zero tail (double a[8] = {3,3,3,3,3,3,0,0} becomes eight 3s); explicit simd types stay 512-bit.
+  # tests/sim/compiler_test.cpp holds the reproducer.
+  add_compile_options(-mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma -mbmi2 -mprefer-vector-width=256)
 elseif(HERD_SIMD STREQUAL "avx2")
   add_compile_options(-mavx2 -mfma -mbmi2)
 elseif(NOT HERD_SIMD STREQUAL "off")
