@@ -4,11 +4,10 @@ add_library(herd_rl STATIC ${HERD_RL_SOURCES})
 target_include_directories(herd_rl PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(herd_rl PUBLIC herd_eigen Threads::Threads)
 
-# Eigen splits its GEMM over OpenMP threads (rl::set_num_threads); without OpenMP it runs on one
-find_package(OpenMP COMPONENTS CXX)
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(herd_rl PUBLIC OpenMP::OpenMP_CXX)
-endif()
+# threads: rl::ThreadPool splits the MLP products itself (std::thread), each part running Eigen's
+# sequential GEMM. Not OpenMP: -fopenmp in only some translation units would give two different
+# bodies of the same Eigen GEMM templates (an ODR violation across the statically linked modules),
+# and libgomp's spinning waits took the cores from other work (measured: README, rl/ppo threads).
 
 # the locomotion task (rl/*.cpp) needs the simulator modules; rl/ppo/ does not
 foreach(lib herd_sim herd_robot herd_terrain)

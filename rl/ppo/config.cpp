@@ -60,7 +60,7 @@ void validate(const PpoConfig& c) {
   positive("adam_eps", c.adam_eps);
   positive("normalizer_eps", c.normalizer_eps);
   if (c.normalizer_until < 0) fail("normalizer_until", double(c.normalizer_until), "must be >= 0");
-  if (c.num_threads < 0) fail("num_threads", c.num_threads, "must be >= 0 (0 = leave Eigen's setting)");
+  if (c.num_threads < 0) fail("num_threads", c.num_threads, "must be >= 0 (0 = leave the thread count as it is)");
 }
 
 }  // namespace rl

@@ -47,8 +47,8 @@ struct PpoConfig {
   double normalizer_eps = 1e-2;           // (x - mean) / (std + eps)
   int64_t normalizer_until = 100000000;   // stop updating after this many samples (rsl_rl runner: 1e8)
 
-  // threads of Eigen's matrix products (OpenMP, process-wide); 0 leaves the setting alone.
-  // 1 by default: measured faster here (see README of rl/ppo, herd_bench_ppo)
+  // threads of the MLP matrix products (rl::set_num_threads, process-wide); 0 leaves the setting alone.
+  // 1: faster in wall-clock time on this (shared, oversubscribed) machine; see herd_bench_ppo
   int num_threads = 1;
 };
 

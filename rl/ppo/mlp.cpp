@@ -1,6 +1,8 @@
 // Linear + ELU layers: forward keeps each layer's output; backward recovers elu' from it.
 #include "rl/ppo/mlp.h"
 
+#include "rl/ppo/parallel.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,10 +11,10 @@ namespace rl {
 
 void set_num_threads(int n) {
   if (n < 1) throw std::invalid_argument("rl::set_num_threads: n = " + std::to_string(n) + " must be >= 1");
-  Eigen::setNbThreads(n);
+  ThreadPool::instance().set_threads(n);
 }
 
-int num_threads() { return Eigen::nbThreads(); }
+int num_threads() { return ThreadPool::instance().threads(); }
 
 template <class S>
 Eigen::Index Mlp<S>::param_count(const std::vector<int>& sizes) {
@@ -58,16 +60,25 @@ const S* Mlp<S>::forward(const S* in, int b) {
   const S* x = in;
   for (int l = 0; l < num_layers(); ++l) {
     const int n_in = sizes_[l], n_out = sizes_[l + 1];
+    const bool hidden = l + 1 < num_layers();
     CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
     Eigen::Map<const VecX<S>> bias(params_ + b_off_[l], n_out);
-    CMapMat<S> X(x, n_in, b);
-    Eigen::Map<MatX<S>> Y(act_[l].data(), n_out, b);
-    // z = W x + b
-    Y.noalias() = W * X;
-    Y.colwise() += bias;
-    // elu(z) = z (z > 0), exp(z) - 1 (z <= 0) = max(z, 0) + exp(min(z, 0)) - 1 (vectorizes; select does not)
-    if (l + 1 < num_layers()) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
-    x = act_[l].data();
+    S* y = act_[l].data();
+    // each thread takes a range of samples (columns)
+    auto job = [&](int part, int parts) {
+      int c0, c1;
+      split_range(b, part, parts, c0, c1);
+      if (c1 == c0) return;
+      CMapMat<S> X(x + Eigen::Index(c0) * n_in, n_in, c1 - c0);
+      Eigen::Map<MatX<S>> Y(y + Eigen::Index(c0) * n_out, n_out, c1 - c0);
+      // z = b + W x (the bias fill replaces the zeroing pass Eigen's "=" product would make)
+      Y.colwise() = bias;
+      Y.noalias() += W * X;
+      // elu(z) = z (z > 0), exp(z) - 1 (z <= 0) = max(z, 0) + exp(min(z, 0)) - 1 (vectorizes; select does not)
+      if (hidden) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
+    };
+    ThreadPool::instance().run(job);
+    x = y;
   }
   return x;
 }
@@ -81,20 +92,31 @@ void Mlp<S>::backward(const S* in, const S* d_out, int b) {
   S* spare = delta_a_.data();
   for (int l = num_layers() - 1; l >= 0; --l) {
     const int n_in = sizes_[l], n_out = sizes_[l + 1];
-    CMapMat<S> dZ(dz, n_out, b);
-    CMapMat<S> X(l == 0 ? in : act_[l - 1].data(), n_in, b);
-    Eigen::Map<MatX<S>> dW(grads_ + w_off_[l], n_out, n_in);
-    Eigen::Map<VecX<S>> db(grads_ + b_off_[l], n_out);
-    // dL/dW = dz x^T, dL/db = sum over the batch of dz
-    dW.noalias() += dZ * X.transpose();
-    db.noalias() += dZ.rowwise().sum();
+    const S* x = l == 0 ? in : act_[l - 1].data();
+    auto job = [&](int part, int parts) {
+      CMapMat<S> dZ(dz, n_out, b);
+      CMapMat<S> X(x, n_in, b);
+      // dL/dW = dz x^T (each thread a range of W's columns), dL/db = sum over the batch of dz
+      int k0, k1;
+      split_range(n_in, part, parts, k0, k1);
+      if (k1 > k0) {
+        Eigen::Map<MatX<S>> dW(grads_ + w_off_[l] + Eigen::Index(k0) * n_out, n_out, k1 - k0);
+        dW.noalias() += dZ * X.middleRows(k0, k1 - k0).transpose();
+      }
+      if (part == 0) Eigen::Map<VecX<S>>(grads_ + b_off_[l], n_out).noalias() += dZ.rowwise().sum();
+      if (l == 0) return;
+      // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0),
+      // i.e. min(y, 0) + 1; each thread a range of samples
+      int c0, c1;
+      split_range(b, part, parts, c0, c1);
+      if (c1 == c0) return;
+      CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
+      Eigen::Map<MatX<S>> dA(spare + Eigen::Index(c0) * n_in, n_in, c1 - c0);
+      dA.noalias() = W.transpose() * dZ.middleCols(c0, c1 - c0);
+      dA.array() *= X.middleCols(c0, c1 - c0).array().min(S(0)) + S(1);
+    };
+    ThreadPool::instance().run(job);
     if (l == 0) break;
-    // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0),
-    // i.e. min(y, 0) + 1
-    CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
-    Eigen::Map<MatX<S>> dA(spare, n_in, b);
-    dA.noalias() = W.transpose() * dZ;
-    dA.array() *= X.array().min(S(0)) + S(1);
     dz = spare;
     spare = (spare == delta_a_.data()) ? delta_b_.data() : delta_a_.data();
   }

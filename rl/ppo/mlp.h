@@ -12,7 +12,8 @@ template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>
 template <class S> using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <class S> using CMapMat = Eigen::Map<const MatX<S>>;
 
-// threads of Eigen's matrix products (process-wide; OpenMP); n >= 1
+// threads of the MLP products (process-wide rl::ThreadPool: batch columns / weight columns are split
+// between threads, each running Eigen's sequential GEMM); n >= 1
 void set_num_threads(int n);
 int num_threads();
 

@@ -190,6 +190,8 @@ TEST(Ppo, NoHeapAllocationInTheHotLoop) {
   c.actor_hidden = {32, 32};
   c.critic_hidden = {32, 32};
   c.empirical_normalization = true;
+  for (int threads : {1, 2}) {
+  c.num_threads = threads;
   rl::Ppo<float> ppo(c, 64, PointMass::kObs, 0, PointMass::kAct);
   rl::Rng rng(3);
   ppo.init(rng);
@@ -215,8 +217,10 @@ TEST(Ppo, NoHeapAllocationInTheHotLoop) {
   const rl::PpoStats st = ppo.update(rng);
   g_counting = false;
   in_loop += g_allocations;
-  EXPECT_EQ(in_loop, 0);
+  EXPECT_EQ(in_loop, 0) << threads << " thread(s)";
   EXPECT_EQ(st.num_updates, 20);
+  }
+  rl::set_num_threads(1);
   // the counter works: a vector allocates
   g_allocations = 0;
   g_counting = true;
