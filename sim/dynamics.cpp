@@ -1,6 +1,7 @@
 #include "sim/dynamics.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -28,8 +29,20 @@ Workspace<S>::Workspace(const Model& m)
       IA(m.nbody),
       D(m.nbody),
       u(m.nbody),
-      M(static_cast<size_t>(m.nv) * m.nv),
-      qacc(m.nv) {}
+      qacc(m.nv) {
+#ifdef HERD_NAN_POISON
+  // scratch starts as NaN so that a read before a write shows (debug aid)
+  const S nan = S(std::numeric_limits<float>::quiet_NaN());
+  const Motion<S> mn{{nan, nan, nan}, {nan, nan, nan}};
+  const Force<S> fn{{nan, nan, nan}, {nan, nan, nan}};
+  for (int i = 0; i < m.nbody; ++i) {
+    a[i] = c[i] = mn;
+    f[i] = pA[i] = U[i] = fn;
+    D[i] = u[i] = nan;
+  }
+  for (S& x : qacc) x = nan;
+#endif
+}
 
 template <class S>
 void rnea(const Model& m, Workspace<S>& ws, const S* q, const S* v, const S* qacc, S* tau) {
@@ -115,7 +128,7 @@ template <class S>
 void ltdl_factor(const Model& m, const Workspace<S>& ws, S* M) {
   const int nv = m.nv;
   const std::vector<int>& lambda = ws.dof_parent;
-  // H = L^T D L, visiting only the ancestors of each dof (Featherstone 2008, Table 6.3)
+  // H = L^T D L, visiting only the ancestors of each dof (Featherstone 2008, sec. 6.5)
   for (int k = nv - 1; k >= 0; --k) {
     S inv = S(1) / M[k * nv + k];
     for (int i = lambda[k]; i != -1; i = lambda[i]) {
@@ -130,7 +143,7 @@ template <class S>
 void ltdl_solve(const Model& m, const Workspace<S>& ws, const S* LD, S* b) {
   const int nv = m.nv;
   const std::vector<int>& lambda = ws.dof_parent;
-  // x = L^-1 D^-1 L^-T b (Featherstone 2008, Table 6.4)
+  // x = L^-1 D^-1 L^-T b (Featherstone 2008, sec. 6.5)
   for (int i = nv - 1; i >= 0; --i)
     for (int j = lambda[i]; j != -1; j = lambda[j]) b[j] = b[j] - LD[i * nv + j] * b[i];
   for (int i = 0; i < nv; ++i) b[i] = b[i] / LD[i * nv + i];
