@@ -24,16 +24,15 @@
 //
 // Friction model: the Coulomb cone (a disc of radius mu lambda_n per slot), not a pyramid. The cone
 // is isotropic (the stick/slide threshold tan(theta) = mu holds in every direction; a pyramid's
-// edges allow sqrt(2) mu along its diagonals). Per slot the tangent pair is solved as one 2x2 block
-// constrained to the disc exactly (disc_minimizer: a fixed number of Newton steps on the secular
-// equation, branch-free), so that a sliding contact's impulse opposes its slip velocity (maximal
-// dissipation, as MuJoCo's elliptic-cone PGS which minimizes each contact's subproblem); a final
-// radial clamp keeps |lambda_t| <= mu lambda_n exactly.
+// edges allow sqrt(2) mu along its diagonals). Per slot the tangent pair is one 2x2 block: its exact
+// stick solution when that lies in the disc, else a projected-gradient step onto the rim
+// (disc_update), so that at convergence a sliding contact's impulse opposes its slip velocity
+// (maximal dissipation, the condition MuJoCo's elliptic-cone PGS solves per contact); branch-free.
 //
 // PGS (Gauss-Seidel on the LCP with projection, Cottle, Pang & Stone 1992, sec. 5.2; Erleben,
 // "Velocity-based shock propagation", 2007): sweeps over the slots in order; for slot k
 //   lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
-//   lambda_t <- argmin_{|x| <= mu lambda_n} 1/2 x^T A_tt x + (w_t - A_tt lambda_t)^T x
+//   lambda_t <- lambda_t - A_tt^-1 w_t if inside the disc |.| <= mu lambda_n, else the rim step
 // (w recomputed from the current lambda for each row)
 // a fixed number of sweeps (no early exit: one code path for every lane), warm-started with the
 // previous step's impulse of the slot projected onto the new contact basis (stored in the world frame).
@@ -115,37 +114,29 @@ inline S row_velocity(int nrow, const S* A, const S* b, const S* lambda, int r) 
   return w;
 }
 
-// argmin over |x| <= r of 1/2 x^T B x + c^T x for the 2x2 block B = [a11 a12; a12 a22] (the friction
-// subproblem of one slot with the other impulses fixed; c = its tangential velocity without its own
-// friction). On the rim the KKT condition is (B + g 1) x = -c with g >= 0 and |x| = r: g by a fixed
-// number of Newton steps on 1/|x(g)| - 1/r from g = 0 (More & Sorensen 1983, the trust-region
-// subproblem), clamped at g >= 0 so an interior minimizer keeps g = 0; then the radial clamp.
-// The velocity after the update, B x + c = -g x, opposes the impulse: maximal dissipation. (A radial
-// projection of the unconstrained x instead is not the minimizer when B is anisotropic and lets a
-// sliding box accelerate ~15% too fast.)
+// the friction update of one slot, x ~ argmin over |x| <= r of 1/2 x^T B x + (w - B l)^T x, for the 2x2
+// block B = [a11 a12; a12 a22], the current impulse l and tangential velocity w (the slot's friction
+// subproblem with the other impulses fixed):
+//   u = l - B^-1 w, the unconstrained minimizer: exact when |u| <= r (stick);
+//   otherwise one projected-gradient step onto the rim, x = r g / |g| with g = l - w / e_max
+//   (e_max the largest eigenvalue of B: a descent step). Its fixed point on the rim has w = -k x,
+//   k >= 0: the slip opposes the impulse (maximal dissipation). Radially projecting u instead is not
+//   the minimizer when B is anisotropic: it lets a sliding box accelerate ~15% too fast.
 template <class S>
-inline void disc_minimizer(const S& a11, const S& a12, const S& a22, const S& c1, const S& c2, const S& r, S& x1,
-                           S& x2) {
-  const S inv_r = S(1) / max(r, S(1e-12));
-  S g = S(0);
-  for (int it = 0; it < 6; ++it) {
-    const S b11 = a11 + g, b22 = a22 + g;
-    const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
-    const S y1 = -(b22 * c1 - a12 * c2) / det, y2 = -(b11 * c2 - a12 * c1) / det;
-    // y^T B^-1 y
-    const S q = (b22 * y1 * y1 - S(2) * a12 * y1 * y2 + b11 * y2 * y2) / det;
-    const S n2 = y1 * y1 + y2 * y2;
-    const S n = sqrt(n2);
-    // Newton on phi(g) = 1/|y| - 1/r: g -= phi / phi', phi' = y^T B^-1 y / |y|^3
-    g = max(S(0), g + n2 * (n * inv_r - S(1)) / max(q, tiny<S>()));
-  }
-  const S b11 = a11 + g, b22 = a22 + g;
-  const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
-  x1 = -(b22 * c1 - a12 * c2) / det;
-  x2 = -(b11 * c2 - a12 * c1) / det;
-  const S scale = min(S(1), r / max(sqrt(x1 * x1 + x2 * x2), tiny<S>()));
-  x1 = scale * x1;
-  x2 = scale * x2;
+inline void disc_update(const S& a11, const S& a12, const S& a22, const S& w1, const S& w2, const S& r, S& l1,
+                        S& l2) {
+  const S det = max(a11 * a22 - a12 * a12, S(1e-9) * a11 * a22 + tiny<S>());
+  const S inv_det = S(1) / det;
+  const S u1 = l1 - (a22 * w1 - a12 * w2) * inv_det;
+  const S u2 = l2 - (a11 * w2 - a12 * w1) * inv_det;
+  const Mask<S> inside = u1 * u1 + u2 * u2 <= r * r;
+  const S half = S(0.5) * (a11 - a22);
+  const S e_max = S(0.5) * (a11 + a22) + sqrt(half * half + a12 * a12);
+  const S inv_e = S(1) / max(e_max, tiny<S>());
+  const S g1 = l1 - w1 * inv_e, g2 = l2 - w2 * inv_e;
+  const S k = r / max(sqrt(g1 * g1 + g2 * g2), tiny<S>());
+  l1 = select(inside, u1, k * g1);
+  l2 = select(inside, u2, k * g2);
 }
 
 }  // namespace
@@ -170,9 +161,8 @@ S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, c
       const S w1 = row_velocity(nrow, A, b, lambda, r1);
       const S w2 = row_velocity(nrow, A, b, lambda, r2);
       const S a11 = A[r1 * nrow + r1], a12 = A[r1 * nrow + r2], a22 = A[r2 * nrow + r2];
-      S l1, l2;
-      disc_minimizer(a11, a12, a22, w1 - a11 * lambda[r1] - a12 * lambda[r2],
-                     w2 - a12 * lambda[r1] - a22 * lambda[r2], mu * ln, l1, l2);
+      S l1 = lambda[r1], l2 = lambda[r2];
+      disc_update(a11, a12, a22, w1, w2, mu * ln, l1, l2);
       l1 = select(on, l1, S(0));
       l2 = select(on, l2, S(0));
       const S d1 = l1 - lambda[r1], d2 = l2 - lambda[r2];

@@ -236,3 +236,23 @@ TEST(Physics, BoxOnInclineThresholdAndSlide) {
   std::printf("[ measure ] incline mu %.2f: threshold %.3f deg (atan(mu) %.3f), slide accel error %.3f%%\n", mu,
               measured / deg, crit / deg, 100 * worst);
 }
+
+// a box thrown sideways on flat ground, yawed 30 degrees against its velocity: friction decelerates
+// it at mu g exactly against the velocity (isotropic cone, maximal dissipation), then it stops
+TEST(Physics, BoxSlidesToRestAlongItsVelocity) {
+  const sim::Model m = box_model(2.0, 0.3, 0.2, 0.1);
+  World<double> w(m);
+  w.p.mu = 0.5;
+  w.s.q[2] = 0.05;
+  w.s.q[3] = std::cos(M_PI / 12), w.s.q[6] = std::sin(M_PI / 12);
+  w.s.v[0] = 2.0, w.s.v[1] = 1.0;
+  const double v0 = std::hypot(2.0, 1.0), dir0 = std::atan2(1.0, 2.0);
+  for (int k = 0; k < 40; ++k) w.step(sim::Drive::JointTorque, nullptr);  // 0.2 s
+  const double speed = std::hypot(w.s.v[0], w.s.v[1]);
+  EXPECT_NEAR(speed, v0 - 0.5 * 9.81 * 0.2, 0.02 * (0.5 * 9.81 * 0.2));
+  EXPECT_NEAR(std::atan2(w.s.v[1], w.s.v[0]), dir0, M_PI / 180);
+  for (int k = 0; k < 200; ++k) w.step(sim::Drive::JointTorque, nullptr);  // 1 s more: at rest
+  EXPECT_LT(std::hypot(w.s.v[0], w.s.v[1]), 1e-6);
+  // stopping distance v0^2 / (2 mu g)
+  EXPECT_NEAR(std::hypot(w.s.q[0], w.s.q[1]), v0 * v0 / (2 * 0.5 * 9.81), 0.01);
+}
