@@ -85,32 +85,47 @@ void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* 
 }
 
 template <class S>
-void delassus(const Model& m, const Workspace<S>& ws, const S* LD, int nrow, const S* J, S* MinvJt, S* A) {
-  const int nv = m.nv;
+void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
+              S* MinvJt, S* A) {
+  const int nv = m.nv, nrow = 3 * nslot;
   // MinvJt_r = M^-1 J_r^T by the tree-sparse LTDL solve (Featherstone 2008, Table 6.4)
-  for (int r = 0; r < nrow; ++r) {
-    S* y = MinvJt + r * nv;
-    for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
-    ltdl_solve(m, ws, LD, y);
-  }
-  // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored)
-  for (int r = 0; r < nrow; ++r)
-    for (int s = r; s < nrow; ++s) {
-      S a = S(0);
-      for (int i = 0; i < nv; ++i) a = a + J[r * nv + i] * MinvJt[s * nv + i];
-      A[r * nrow + s] = a;
-      A[s * nrow + r] = a;
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;  // an empty slot: zero rows, never read
+    for (int r = 3 * k; r < 3 * k + 3; ++r) {
+      S* y = MinvJt + r * nv;
+      for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
+      ltdl_solve(m, ws, LD, y);
     }
+  }
+  // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored), between non-empty slots
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;
+    for (int l = k; l < nslot; ++l) {
+      if (c[l].body < 0) continue;
+      for (int r = 3 * k; r < 3 * k + 3; ++r)
+        for (int s = (l == k ? r : 3 * l); s < 3 * l + 3; ++s) {
+          S a = S(0);
+          for (int i = 0; i < nv; ++i) a = a + J[r * nv + i] * MinvJt[s * nv + i];
+          A[r * nrow + s] = a;
+          A[s * nrow + r] = a;
+        }
+    }
+  }
 }
 
 namespace {
 
 // w_r = b_r + sum_j A_rj lambda_j, the contact-space velocity of row r at the current impulses
+// (empty slots skipped: their impulses are 0)
 template <class S>
-inline S row_velocity(int nrow, const S* A, const S* b, const S* lambda, int r) {
+inline S row_velocity(const Contact<S>* c, int nslot, const S* A, const S* b, const S* lambda, int r) {
   S w = b[r];
-  const S* a = A + r * nrow;
-  for (int j = 0; j < nrow; ++j) w = w + a[j] * lambda[j];
+  const S* a = A + r * 3 * nslot;
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;
+    const int j = 3 * k;
+    w = w + a[j] * lambda[j] + a[j + 1] * lambda[j + 1] + a[j + 2] * lambda[j + 2];
+  }
   return w;
 }
 
@@ -149,17 +164,18 @@ S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, c
   for (int it = 0; it < iterations; ++it) {
     change2 = S(0);
     for (int s = 0; s < nslot; ++s) {
+      if (c[s].body < 0) continue;  // empty slot (an int, not an S value): impulse stays 0
       const Mask<S> on = c[s].active;
       const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
       // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
-      const S wn = row_velocity(nrow, A, b, lambda, rn);
+      const S wn = row_velocity(c, nslot, A, b, lambda, rn);
       const S ann = max(A[rn * nrow + rn], tiny<S>());
       const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann), S(0));
       const S dn = ln - lambda[rn];
       lambda[rn] = ln;
       // tangent block: the exact minimizer of the slot's quadratic over the disc |lambda_t| <= mu lambda_n
-      const S w1 = row_velocity(nrow, A, b, lambda, r1);
-      const S w2 = row_velocity(nrow, A, b, lambda, r2);
+      const S w1 = row_velocity(c, nslot, A, b, lambda, r1);
+      const S w2 = row_velocity(c, nslot, A, b, lambda, r2);
       const S a11 = A[r1 * nrow + r1], a12 = A[r1 * nrow + r2], a22 = A[r2 * nrow + r2];
       S l1 = lambda[r1], l2 = lambda[r2];
       disc_update(a11, a12, a22, w1, w2, mu * ln, l1, l2);
@@ -181,8 +197,8 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   const Contact<S>* c = ws.contacts.data();
   // rows and the Delassus matrix
   contact_jacobian(m, ws.dyn.kin, c, nslot, ws.t1.data(), ws.t2.data(), ws.J.data());
-  delassus(m, ws.dyn, ws.M.data(), nrow, ws.J.data(), ws.MinvJt.data(), ws.A.data());
-  // b = J v*
+  delassus(m, ws.dyn, ws.M.data(), c, nslot, ws.J.data(), ws.MinvJt.data(), ws.A.data());
+  // b = J v* (zero for empty slots: their J rows are zero)
   for (int r = 0; r < nrow; ++r) {
     S a = S(0);
     for (int i = 0; i < nv; ++i) a = a + ws.J[r * nv + i] * ws.vstar[i];
@@ -207,6 +223,7 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   // v+ = v* + M^-1 J^T lambda
   for (int i = 0; i < nv; ++i) s.v[i] = ws.vstar[i];
   for (int r = 0; r < nrow; ++r) {
+    if (c[r / 3].body < 0) continue;
     const S l = ws.lambda[r];
     const S* y = ws.MinvJt.data() + r * nv;
     for (int i = 0; i < nv; ++i) s.v[i] = s.v[i] + l * y[i];
@@ -229,10 +246,10 @@ template void contact_jacobian<double>(const Model&, const Kinematics<double>&, 
                                        Vec3<double>*, Vec3<double>*, double*);
 template void contact_jacobian<float>(const Model&, const Kinematics<float>&, const Contact<float>*, int,
                                       Vec3<float>*, Vec3<float>*, float*);
-template void delassus<double>(const Model&, const Workspace<double>&, const double*, int, const double*,
-                               double*, double*);
-template void delassus<float>(const Model&, const Workspace<float>&, const float*, int, const float*, float*,
-                              float*);
+template void delassus<double>(const Model&, const Workspace<double>&, const double*, const Contact<double>*,
+                               int, const double*, double*, double*);
+template void delassus<float>(const Model&, const Workspace<float>&, const float*, const Contact<float>*, int,
+                              const float*, float*, float*);
 template double pgs<double>(const Contact<double>*, int, const double*, const double*, const double*,
                             const double&, int, double*);
 template float pgs<float>(const Contact<float>*, int, const float*, const float*, const float*, const float&,

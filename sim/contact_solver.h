@@ -39,9 +39,12 @@ template <class S>
 void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* c, int nslot, Vec3<S>* t1,
                       Vec3<S>* t2, S* J);
 
-// Delassus matrix A = J M^-1 J^T (nrow x nrow) through the LTDL solves: MinvJt row r = M^-1 J_r^T
+// Delassus matrix A = J M^-1 J^T (3 nslot x 3 nslot) through the LTDL solves: MinvJt row r = M^-1 J_r^T.
+// Empty slots (body < 0: no primitive in the slot) are skipped here and in pgs (an int test, not a
+// value of S): their rows of MinvJt and A are not written and never read.
 template <class S>
-void delassus(const Model& m, const Workspace<S>& ws, const S* LD, int nrow, const S* J, S* MinvJt, S* A);
+void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
+              S* MinvJt, S* A);
 
 // projected Gauss-Seidel over the slots, `iterations` sweeps, starting from lambda (the warm start):
 // per slot the normal row, then the two tangent rows as one 2x2 block, then the radial projection

@@ -202,7 +202,7 @@ TEST(ContactSolver, WarmStartConvergesFaster) {
   ASSERT_EQ(active, 4);
   // the converged solution (many sweeps)
   sim::contact_jacobian(m, ws.dyn.kin, ws.contacts.data(), ws.nslot, ws.t1.data(), ws.t2.data(), ws.J.data());
-  sim::delassus(m, ws.dyn, ws.M.data(), ws.nrow, ws.J.data(), ws.MinvJt.data(), ws.A.data());
+  sim::delassus(m, ws.dyn, ws.M.data(), ws.contacts.data(), ws.nslot, ws.J.data(), ws.MinvJt.data(), ws.A.data());
   for (int r = 0; r < ws.nrow; ++r) {
     ws.b[r] = 0.0;
     for (int i = 0; i < m.nv; ++i) ws.b[r] += ws.J[r * m.nv + i] * ws.vstar[i];
