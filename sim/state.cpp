@@ -1,5 +1,7 @@
 #include "sim/state.h"
 
+#include <limits>
+
 namespace sim {
 
 template <class S>
@@ -32,6 +34,13 @@ StepWorkspace<S>::StepWorkspace(const Model& m, const ContactLayout& lay)
       body_force(m.nbody, zero3<S>()),
       normal_force(lay.nslot, S(0)) {
   for (Contact<S>& c : contacts) c = Contact<S>{zero3<S>(), zero3<S>(), S(0), -1, -1, Mask<S>(false)};
+#ifdef HERD_NAN_POISON
+  // scratch starts as NaN so that a read before a write shows (debug aid); the rows of empty slots
+  // in MinvJt and A stay NaN: they are never read
+  const S nan = S(std::numeric_limits<float>::quiet_NaN());
+  for (std::vector<S>* x : {&M, &bias, &vstar, &J, &MinvJt, &A, &b, &target, &lambda})
+    for (S& e : *x) e = nan;
+#endif
 }
 
 template struct State<double>;
