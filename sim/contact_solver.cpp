@@ -24,16 +24,15 @@
 //
 // Friction model: the Coulomb cone (a disc of radius mu lambda_n per slot), not a pyramid. The cone
 // is isotropic (the stick/slide threshold tan(theta) = mu holds in every direction; a pyramid's
-// edges allow sqrt(2) mu along its diagonals). Per slot the tangent pair is solved as one 2x2 block
-// constrained to the disc exactly (disc_minimizer: a fixed number of Newton steps on the secular
-// equation, branch-free), so that a sliding contact's impulse opposes its slip velocity (maximal
-// dissipation, as MuJoCo's elliptic-cone PGS which minimizes each contact's subproblem); a final
-// radial clamp keeps |lambda_t| <= mu lambda_n exactly.
+// edges allow sqrt(2) mu along its diagonals). Per slot the tangent pair is one 2x2 block: its exact
+// stick solution when that lies in the disc, else a projected-gradient step onto the rim
+// (disc_update), so that at convergence a sliding contact's impulse opposes its slip velocity
+// (maximal dissipation, the condition MuJoCo's elliptic-cone PGS solves per contact); branch-free.
 //
 // PGS (Gauss-Seidel on the LCP with projection, Cottle, Pang & Stone 1992, sec. 5.2; Erleben,
 // "Velocity-based shock propagation", 2007): sweeps over the slots in order; for slot k
 //   lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
-//   lambda_t <- argmin_{|x| <= mu lambda_n} 1/2 x^T A_tt x + (w_t - A_tt lambda_t)^T x
+//   lambda_t <- lambda_t - A_tt^-1 w_t if inside the disc |.| <= mu lambda_n, else the rim step
 // (w recomputed from the current lambda for each row)
 // a fixed number of sweeps (no early exit: one code path for every lane), warm-started with the
 // previous step's impulse of the slot projected onto the new contact basis (stored in the world frame).
@@ -86,66 +85,73 @@ void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* 
 }
 
 template <class S>
-void delassus(const Model& m, const Workspace<S>& ws, const S* LD, int nrow, const S* J, S* MinvJt, S* A) {
-  const int nv = m.nv;
+void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
+              S* MinvJt, S* A) {
+  const int nv = m.nv, nrow = 3 * nslot;
   // MinvJt_r = M^-1 J_r^T by the tree-sparse LTDL solve (Featherstone 2008, Table 6.4)
-  for (int r = 0; r < nrow; ++r) {
-    S* y = MinvJt + r * nv;
-    for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
-    ltdl_solve(m, ws, LD, y);
-  }
-  // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored)
-  for (int r = 0; r < nrow; ++r)
-    for (int s = r; s < nrow; ++s) {
-      S a = S(0);
-      for (int i = 0; i < nv; ++i) a = a + J[r * nv + i] * MinvJt[s * nv + i];
-      A[r * nrow + s] = a;
-      A[s * nrow + r] = a;
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;  // an empty slot: zero rows, never read
+    for (int r = 3 * k; r < 3 * k + 3; ++r) {
+      S* y = MinvJt + r * nv;
+      for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
+      ltdl_solve(m, ws, LD, y);
     }
+  }
+  // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored), between non-empty slots
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;
+    for (int l = k; l < nslot; ++l) {
+      if (c[l].body < 0) continue;
+      for (int r = 3 * k; r < 3 * k + 3; ++r)
+        for (int s = (l == k ? r : 3 * l); s < 3 * l + 3; ++s) {
+          S a = S(0);
+          for (int i = 0; i < nv; ++i) a = a + J[r * nv + i] * MinvJt[s * nv + i];
+          A[r * nrow + s] = a;
+          A[s * nrow + r] = a;
+        }
+    }
+  }
 }
 
 namespace {
 
 // w_r = b_r + sum_j A_rj lambda_j, the contact-space velocity of row r at the current impulses
+// (empty slots skipped: their impulses are 0)
 template <class S>
-inline S row_velocity(int nrow, const S* A, const S* b, const S* lambda, int r) {
+inline S row_velocity(const Contact<S>* c, int nslot, const S* A, const S* b, const S* lambda, int r) {
   S w = b[r];
-  const S* a = A + r * nrow;
-  for (int j = 0; j < nrow; ++j) w = w + a[j] * lambda[j];
+  const S* a = A + r * 3 * nslot;
+  for (int k = 0; k < nslot; ++k) {
+    if (c[k].body < 0) continue;
+    const int j = 3 * k;
+    w = w + a[j] * lambda[j] + a[j + 1] * lambda[j + 1] + a[j + 2] * lambda[j + 2];
+  }
   return w;
 }
 
-// argmin over |x| <= r of 1/2 x^T B x + c^T x for the 2x2 block B = [a11 a12; a12 a22] (the friction
-// subproblem of one slot with the other impulses fixed; c = its tangential velocity without its own
-// friction). On the rim the KKT condition is (B + g 1) x = -c with g >= 0 and |x| = r: g by a fixed
-// number of Newton steps on 1/|x(g)| - 1/r from g = 0 (More & Sorensen 1983, the trust-region
-// subproblem), clamped at g >= 0 so an interior minimizer keeps g = 0; then the radial clamp.
-// The velocity after the update, B x + c = -g x, opposes the impulse: maximal dissipation. (A radial
-// projection of the unconstrained x instead is not the minimizer when B is anisotropic and lets a
-// sliding box accelerate ~15% too fast.)
+// the friction update of one slot, x ~ argmin over |x| <= r of 1/2 x^T B x + (w - B l)^T x, for the 2x2
+// block B = [a11 a12; a12 a22], the current impulse l and tangential velocity w (the slot's friction
+// subproblem with the other impulses fixed):
+//   u = l - B^-1 w, the unconstrained minimizer: exact when |u| <= r (stick);
+//   otherwise one projected-gradient step onto the rim, x = r g / |g| with g = l - w / e_max
+//   (e_max the largest eigenvalue of B: a descent step). Its fixed point on the rim has w = -k x,
+//   k >= 0: the slip opposes the impulse (maximal dissipation). Radially projecting u instead is not
+//   the minimizer when B is anisotropic: it lets a sliding box accelerate ~15% too fast.
 template <class S>
-inline void disc_minimizer(const S& a11, const S& a12, const S& a22, const S& c1, const S& c2, const S& r, S& x1,
-                           S& x2) {
-  const S inv_r = S(1) / max(r, S(1e-12));
-  S g = S(0);
-  for (int it = 0; it < 6; ++it) {
-    const S b11 = a11 + g, b22 = a22 + g;
-    const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
-    const S y1 = -(b22 * c1 - a12 * c2) / det, y2 = -(b11 * c2 - a12 * c1) / det;
-    // y^T B^-1 y
-    const S q = (b22 * y1 * y1 - S(2) * a12 * y1 * y2 + b11 * y2 * y2) / det;
-    const S n2 = y1 * y1 + y2 * y2;
-    const S n = sqrt(n2);
-    // Newton on phi(g) = 1/|y| - 1/r: g -= phi / phi', phi' = y^T B^-1 y / |y|^3
-    g = max(S(0), g + n2 * (n * inv_r - S(1)) / max(q, tiny<S>()));
-  }
-  const S b11 = a11 + g, b22 = a22 + g;
-  const S det = max(b11 * b22 - a12 * a12, S(1e-9) * b11 * b22 + tiny<S>());
-  x1 = -(b22 * c1 - a12 * c2) / det;
-  x2 = -(b11 * c2 - a12 * c1) / det;
-  const S scale = min(S(1), r / max(sqrt(x1 * x1 + x2 * x2), tiny<S>()));
-  x1 = scale * x1;
-  x2 = scale * x2;
+inline void disc_update(const S& a11, const S& a12, const S& a22, const S& w1, const S& w2, const S& r, S& l1,
+                        S& l2) {
+  const S det = max(a11 * a22 - a12 * a12, S(1e-9) * a11 * a22 + tiny<S>());
+  const S inv_det = S(1) / det;
+  const S u1 = l1 - (a22 * w1 - a12 * w2) * inv_det;
+  const S u2 = l2 - (a11 * w2 - a12 * w1) * inv_det;
+  const Mask<S> inside = u1 * u1 + u2 * u2 <= r * r;
+  const S half = S(0.5) * (a11 - a22);
+  const S e_max = S(0.5) * (a11 + a22) + sqrt(half * half + a12 * a12);
+  const S inv_e = S(1) / max(e_max, tiny<S>());
+  const S g1 = l1 - w1 * inv_e, g2 = l2 - w2 * inv_e;
+  const S k = r / max(sqrt(g1 * g1 + g2 * g2), tiny<S>());
+  l1 = select(inside, u1, k * g1);
+  l2 = select(inside, u2, k * g2);
 }
 
 }  // namespace
@@ -158,21 +164,21 @@ S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, c
   for (int it = 0; it < iterations; ++it) {
     change2 = S(0);
     for (int s = 0; s < nslot; ++s) {
+      if (c[s].body < 0) continue;  // empty slot (an int, not an S value): impulse stays 0
       const Mask<S> on = c[s].active;
       const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
       // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
-      const S wn = row_velocity(nrow, A, b, lambda, rn);
+      const S wn = row_velocity(c, nslot, A, b, lambda, rn);
       const S ann = max(A[rn * nrow + rn], tiny<S>());
       const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann), S(0));
       const S dn = ln - lambda[rn];
       lambda[rn] = ln;
       // tangent block: the exact minimizer of the slot's quadratic over the disc |lambda_t| <= mu lambda_n
-      const S w1 = row_velocity(nrow, A, b, lambda, r1);
-      const S w2 = row_velocity(nrow, A, b, lambda, r2);
+      const S w1 = row_velocity(c, nslot, A, b, lambda, r1);
+      const S w2 = row_velocity(c, nslot, A, b, lambda, r2);
       const S a11 = A[r1 * nrow + r1], a12 = A[r1 * nrow + r2], a22 = A[r2 * nrow + r2];
-      S l1, l2;
-      disc_minimizer(a11, a12, a22, w1 - a11 * lambda[r1] - a12 * lambda[r2],
-                     w2 - a12 * lambda[r1] - a22 * lambda[r2], mu * ln, l1, l2);
+      S l1 = lambda[r1], l2 = lambda[r2];
+      disc_update(a11, a12, a22, w1, w2, mu * ln, l1, l2);
       l1 = select(on, l1, S(0));
       l2 = select(on, l2, S(0));
       const S d1 = l1 - lambda[r1], d2 = l2 - lambda[r2];
@@ -191,8 +197,8 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   const Contact<S>* c = ws.contacts.data();
   // rows and the Delassus matrix
   contact_jacobian(m, ws.dyn.kin, c, nslot, ws.t1.data(), ws.t2.data(), ws.J.data());
-  delassus(m, ws.dyn, ws.M.data(), nrow, ws.J.data(), ws.MinvJt.data(), ws.A.data());
-  // b = J v*
+  delassus(m, ws.dyn, ws.M.data(), c, nslot, ws.J.data(), ws.MinvJt.data(), ws.A.data());
+  // b = J v* (zero for empty slots: their J rows are zero)
   for (int r = 0; r < nrow; ++r) {
     S a = S(0);
     for (int i = 0; i < nv; ++i) a = a + ws.J[r * nv + i] * ws.vstar[i];
@@ -217,6 +223,7 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   // v+ = v* + M^-1 J^T lambda
   for (int i = 0; i < nv; ++i) s.v[i] = ws.vstar[i];
   for (int r = 0; r < nrow; ++r) {
+    if (c[r / 3].body < 0) continue;
     const S l = ws.lambda[r];
     const S* y = ws.MinvJt.data() + r * nv;
     for (int i = 0; i < nv; ++i) s.v[i] = s.v[i] + l * y[i];
@@ -239,10 +246,10 @@ template void contact_jacobian<double>(const Model&, const Kinematics<double>&, 
                                        Vec3<double>*, Vec3<double>*, double*);
 template void contact_jacobian<float>(const Model&, const Kinematics<float>&, const Contact<float>*, int,
                                       Vec3<float>*, Vec3<float>*, float*);
-template void delassus<double>(const Model&, const Workspace<double>&, const double*, int, const double*,
-                               double*, double*);
-template void delassus<float>(const Model&, const Workspace<float>&, const float*, int, const float*, float*,
-                              float*);
+template void delassus<double>(const Model&, const Workspace<double>&, const double*, const Contact<double>*,
+                               int, const double*, double*, double*);
+template void delassus<float>(const Model&, const Workspace<float>&, const float*, const Contact<float>*, int,
+                              const float*, float*, float*);
 template double pgs<double>(const Contact<double>*, int, const double*, const double*, const double*,
                             const double&, int, double*);
 template float pgs<float>(const Contact<float>*, int, const float*, const float*, const float*, const float&,
