@@ -1,0 +1,268 @@
+#include "sim/collision.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim/collision_fcl.h"
+
+namespace sim {
+
+namespace {
+
+// largest sphere block handled by the fast path (stack buffers of (cells + 1)^2 heights)
+constexpr int kMaxSphereCells = 8;
+
+// below this distance of the centre to the surface the normal is the closest face's normal
+template <class S> S normal_eps();
+template <> double normal_eps<double>() { return 1e-9; }
+template <> float normal_eps<float>() { return 1e-5f; }
+
+template <class S>
+Vec3<S> normalize_or(const Vec3<S>& a, const Vec3<S>& fallback) {
+  const S len = sqrt(dot(a, a));
+  const Mask<S> ok = len > tiny<S>();
+  const S inv = S(1) / max(len, tiny<S>());
+  return {select(ok, a.x * inv, fallback.x), select(ok, a.y * inv, fallback.y), select(ok, a.z * inv, fallback.z)};
+}
+
+template <class S>
+Vec3<S> select3(const Mask<S>& m, const Vec3<S>& a, const Vec3<S>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+
+// closest point of segment [a, b] to q: a + t (b - a), t = clamp((q - a).(b - a) / |b - a|^2, 0, 1)
+template <class S>
+Vec3<S> closest_on_segment(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& q) {
+  const Vec3<S> ab = b - a;
+  const S t = min(max(dot(q - a, ab) / dot(ab, ab), S(0)), S(1));
+  return a + t * ab;
+}
+
+// the running closest feature: squared distance, point, face normal of its triangle
+template <class S>
+struct Closest {
+  S d2;
+  Vec3<S> p;
+  Vec3<S> nf;
+};
+
+// closest point of triangle (a, b, c) (counter-clockwise from above) to q, folded into best.
+// On the face when q's projection onto the plane is inside (tested in the x-y plane, which the
+// non-vertical triangle covers one-to-one, by the signs of the edge cross products), otherwise the
+// closest of the three edge points (Ericson 2005, Real-Time Collision Detection, 5.1.5, as selects).
+template <class S>
+void fold_triangle(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& c, const Vec3<S>& q, Closest<S>& best) {
+  const Vec3<S> nf = normalize_or(cross(b - a, c - a), Vec3<S>{S(0), S(0), S(1)});
+  const S sd = dot(q - a, nf);
+  const Vec3<S> proj = q - sd * nf;
+  // 2-D edge functions of the projection (>= 0 inside for a counter-clockwise triangle)
+  const S e0 = (b.x - a.x) * (proj.y - a.y) - (b.y - a.y) * (proj.x - a.x);
+  const S e1 = (c.x - b.x) * (proj.y - b.y) - (c.y - b.y) * (proj.x - b.x);
+  const S e2 = (a.x - c.x) * (proj.y - c.y) - (a.y - c.y) * (proj.x - c.x);
+  const Mask<S> inside = (e0 >= S(0)) & (e1 >= S(0)) & (e2 >= S(0));
+  // boundary: the closest of the three edge points
+  Vec3<S> pe = closest_on_segment(a, b, q);
+  Vec3<S> d = q - pe;
+  S de2 = dot(d, d);
+  const Vec3<S> p1 = closest_on_segment(b, c, q);
+  d = q - p1;
+  const S d12 = dot(d, d);
+  Mask<S> closer = d12 < de2;
+  pe = select3(closer, p1, pe);
+  de2 = select(closer, d12, de2);
+  const Vec3<S> p2 = closest_on_segment(c, a, q);
+  d = q - p2;
+  const S d22 = dot(d, d);
+  closer = d22 < de2;
+  pe = select3(closer, p2, pe);
+  de2 = select(closer, d22, de2);
+  const Vec3<S> p = select3(inside, proj, pe);
+  const S d2 = select(inside, sd * sd, de2);
+  // strictly closer than the best so far (ties keep the earlier triangle)
+  const Mask<S> better = d2 < best.d2;
+  best.d2 = select(better, d2, best.d2);
+  best.p = select3(better, p, best.p);
+  best.nf = select3(better, nf, best.nf);
+}
+
+// the lane-specific step: first cell of the block along one axis and the corner heights of the
+// block, (cells + 1)^2 floats, row-major (x fastest)
+int block_start(double coord_min, double origin, double inv_res, int ncell, int cells) {
+  const int i = int(std::floor((coord_min - origin) * inv_res));
+  return std::clamp(i, 0, ncell - cells);
+}
+
+}  // namespace
+
+int sphere_block_cells(double r, double margin, double res) {
+  if (!(r > 0.0) || !(margin >= 0.0) || !(res > 0.0))
+    throw std::invalid_argument("sphere_block_cells: need r > 0, margin >= 0, res > 0, got r " +
+                                std::to_string(r) + ", margin " + std::to_string(margin) + ", res " +
+                                std::to_string(res));
+  const int cells = int(std::ceil(2.0 * (r + margin) / res - 1e-12)) + 1;
+  if (cells > kMaxSphereCells)
+    throw std::invalid_argument("sphere radius " + std::to_string(r) + " + margin " + std::to_string(margin) +
+                                " spans " + std::to_string(cells) + " cells of " + std::to_string(res) +
+                                " m, more than the fast path's " + std::to_string(kMaxSphereCells));
+  return cells;
+}
+
+template <class S>
+void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
+                                const S& margin, Contact<S>& out) {
+  const double res = hf.res();
+  const double inv_res = 1.0 / res;
+  // block of cells overlapping [c - r - margin, c + r + margin] in x and y (lane-specific: indices
+  // and the gather of the corner heights)
+  const int i0 = block_start(double(c.x - r - margin), hf.origin_x(), inv_res, hf.nx() - 1, cells);
+  const int j0 = block_start(double(c.y - r - margin), hf.origin_y(), inv_res, hf.ny() - 1, cells);
+  S h[(kMaxSphereCells + 1) * (kMaxSphereCells + 1)];
+  const int nv = cells + 1;
+  for (int b = 0; b < nv; ++b)
+    for (int a = 0; a < nv; ++a) h[b * nv + a] = S(hf.at(i0 + a, j0 + b));
+  // local frame at the block's first vertex (keeps float precise far from the origin)
+  const S x0 = S(hf.origin_x() + i0 * res), y0 = S(hf.origin_y() + j0 * res), z0 = h[0];
+  const Vec3<S> q{c.x - x0, c.y - y0, c.z - z0};
+  const S sres = S(res);
+  // every triangle of the block (fixed loop counts)
+  Closest<S> best{S(1e30), zero3<S>(), Vec3<S>{S(0), S(0), S(1)}};
+  for (int b = 0; b < cells; ++b)
+    for (int a = 0; a < cells; ++a) {
+      const S xa = S(a) * sres, xb = S(a + 1) * sres, ya = S(b) * sres, yb = S(b + 1) * sres;
+      const Vec3<S> v00{xa, ya, h[b * nv + a] - z0}, v10{xb, ya, h[b * nv + a + 1] - z0};
+      const Vec3<S> v01{xa, yb, h[(b + 1) * nv + a] - z0}, v11{xb, yb, h[(b + 1) * nv + a + 1] - z0};
+      fold_triangle(v00, v10, v11, q, best);  // T0
+      fold_triangle(v00, v11, v01, q, best);  // T1
+    }
+  // signed distance: negative when the centre is below the surface
+  const Mask<S> below = c.z < hf.height(c.x, c.y);
+  const S dist = sqrt(best.d2);
+  const S sign = select(below, S(-1), S(1));
+  const Vec3<S> away = q - best.p;
+  const S inv = S(1) / max(dist, tiny<S>());
+  const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
+  out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
+  out.depth = r - sign * dist;
+  out.p = {best.p.x + x0, best.p.y + y0, best.p.z + z0};
+  out.active = out.depth > -margin;
+}
+
+template <class S>
+Pose<S> geom_pose(const Model& m, const Kinematics<S>& k, int g) {
+  Pose<S> local;
+  for (int i = 0; i < 9; ++i) local.R.m[i] = S(m.geom_rot[g][i]);
+  local.p = {S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])};
+  return k.X_world[m.geom_body[g]] * local;
+}
+
+Vec3<double> geom_aabb_half_extents(const Model& m, int g, const Mat3<double>& R) {
+  const Vec3d& s = m.geom_size[g];
+  switch (m.geom_type[g]) {
+    case GeomType::Sphere:
+      return {s[0], s[0], s[0]};
+    case GeomType::Box: {
+      double e[3];
+      for (int i = 0; i < 3; ++i) e[i] = std::fabs(R(i, 0)) * s[0] + std::fabs(R(i, 1)) * s[1] + std::fabs(R(i, 2)) * s[2];
+      return {e[0], e[1], e[2]};
+    }
+    case GeomType::Cylinder: {
+      // axis a = R e_z: extent |a_i| h + r sqrt(1 - a_i^2)
+      double e[3];
+      for (int i = 0; i < 3; ++i) {
+        const double a = R(i, 2);
+        e[i] = std::fabs(a) * s[1] + s[0] * std::sqrt(std::max(0.0, 1.0 - a * a));
+      }
+      return {e[0], e[1], e[2]};
+    }
+  }
+  throw std::invalid_argument("geom_aabb_half_extents: unknown type of geom " + m.geom_name[g]);
+}
+
+CollisionWorkspace::CollisionWorkspace(const Model& m, const ContactLayout& layout, const ContactParams& p, double res_)
+    : res(res_), margin(p.margin) {
+  if (!(res_ > 0.0)) throw std::invalid_argument("CollisionWorkspace: resolution must be > 0, got " + std::to_string(res_));
+  std::vector<bool> has_slot(m.ngeom, false);
+  for (int g : layout.sphere_geoms) {
+    sphere_cells.push_back(sphere_block_cells(m.geom_size[g][0], p.margin, res_));
+    has_slot[g] = true;
+  }
+  for (int g = 0; g < m.ngeom; ++g)
+    if (!has_slot[g]) body_geoms.push_back(g);
+  fcl = std::make_unique<FclWorkspace>(m, p, res_);
+}
+
+CollisionWorkspace::~CollisionWorkspace() = default;
+CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
+CollisionWorkspace& CollisionWorkspace::operator=(CollisionWorkspace&&) noexcept = default;
+
+void check_workspace(const CollisionWorkspace& ws, const ContactParams& p, const Heightfield& hf) {
+  if (std::fabs(hf.res() - ws.res) > 1e-12 * ws.res || p.margin != ws.margin)
+    throw std::invalid_argument("detect_contacts: workspace built for res " + std::to_string(ws.res) + ", margin " +
+                                std::to_string(ws.margin) + ", called with res " + std::to_string(hf.res()) +
+                                ", margin " + std::to_string(p.margin));
+}
+
+template <class S>
+void detect_contacts(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
+                     const Kinematics<S>& k, const Heightfield& hf, Contact<S>* slots) {
+  check_workspace(ws, p, hf);
+  // sphere slots: the fast path; the slot always names its geom, active says whether it touches
+  const int ns = int(layout.sphere_geoms.size());
+  for (int s = 0; s < ns; ++s) {
+    const int g = layout.sphere_geoms[s];
+    const Pose<S> X = geom_pose(m, k, g);
+    sphere_heightfield_contact(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), S(p.margin), slots[s]);
+    slots[s].body = m.geom_body[g];
+    slots[s].geom = g;
+  }
+  // body slots: FCL in double on the geoms that survive the cull, deepest merged contacts first
+  FclWorkspace& f = *ws.fcl;
+  ws.culled = ws.fcl_calls = 0;
+  int nfound = 0;
+  for (int g : ws.body_geoms) {
+    const Pose<S> Xs = geom_pose(m, k, g);
+    Pose<double> X;
+    for (int i = 0; i < 9; ++i) X.R.m[i] = double(Xs.R.m[i]);
+    X.p = {double(Xs.p.x), double(Xs.p.y), double(Xs.p.z)};
+    const int room = int(f.found.size()) - nfound;
+    const int got = fcl_geom_contacts(m, p, f, g, X, hf, true, f.found.data() + nfound, room);
+    ws.culled += got < 0;
+    ws.fcl_calls += got >= 0;
+    nfound += std::max(got, 0);
+  }
+  ws.body_found = nfound;
+  sort_deepest(f.found.data(), nfound);
+  for (int s = 0; s < layout.body_slots; ++s) {
+    Contact<S>& out = slots[ns + s];
+    if (s < nfound) {
+      const Contact<double>& c = f.found[s];
+      out.p = {S(c.p.x), S(c.p.y), S(c.p.z)};
+      out.n = {S(c.n.x), S(c.n.y), S(c.n.z)};
+      out.depth = S(c.depth);
+      out.body = c.body;
+      out.geom = c.geom;
+      out.active = Mask<S>(true);
+    } else {
+      out.p = zero3<S>();
+      out.n = {S(0), S(0), S(1)};
+      out.depth = S(0);
+      out.body = out.geom = -1;
+      out.active = Mask<S>(false);
+    }
+  }
+}
+
+template void sphere_heightfield_contact<double>(const Heightfield&, int, const Vec3<double>&, const double&,
+                                                 const double&, Contact<double>&);
+template void sphere_heightfield_contact<float>(const Heightfield&, int, const Vec3<float>&, const float&,
+                                                const float&, Contact<float>&);
+template Pose<double> geom_pose<double>(const Model&, const Kinematics<double>&, int);
+template Pose<float> geom_pose<float>(const Model&, const Kinematics<float>&, int);
+template void detect_contacts<double>(const Model&, const ContactLayout&, const ContactParams&, CollisionWorkspace&,
+                                      const Kinematics<double>&, const Heightfield&, Contact<double>*);
+template void detect_contacts<float>(const Model&, const ContactLayout&, const ContactParams&, CollisionWorkspace&,
+                                     const Kinematics<float>&, const Heightfield&, Contact<float>*);
+
+}  // namespace sim

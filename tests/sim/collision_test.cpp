@@ -1,0 +1,330 @@
+#include "sim/collision.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "robot/anymal_d.h"
+#include "sim/collision_fcl.h"
+#include "terrain/generators.h"
+
+namespace {
+
+using sim::Contact;
+using sim::Heightfield;
+using sim::Vec3;
+using terrain::TerrainType;
+
+constexpr double kR = robot::anymal_d_foot_radius;
+
+Heightfield field(TerrainType t, int level, double half = 5.0) {
+  terrain::GeneratorParams p;
+  p.half_size = half;
+  std::mt19937_64 rng(17 + 31 * level + int(t));
+  return terrain::generate(p, t, level, rng);
+}
+
+// a one-sphere model: the FCL path's sphere (the oracle) and the fast path see the same geom
+sim::Model sphere_model(double r) {
+  sim::Model m;
+  m.name = "sphere";
+  m.nbody = 1;
+  m.nq = 7;
+  m.nv = 6;
+  m.ngeom = 1;
+  m.body_name = {"ball"};
+  m.body_parent = {-1};
+  m.body_pos = {sim::Vec3d{0, 0, 0}};
+  m.body_rot = {sim::Mat3d{1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  m.body_mass = {1.0};
+  m.body_com = {sim::Vec3d{0, 0, 0}};
+  m.body_inertia = {sim::Mat3d{1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  m.geom_name = {"ball/0"};
+  m.geom_type = {sim::GeomType::Sphere};
+  m.geom_body = {0};
+  m.geom_pos = {sim::Vec3d{0, 0, 0}};
+  m.geom_rot = {sim::Mat3d{1, 0, 0, 0, 1, 0, 0, 0, 1}};
+  m.geom_size = {sim::Vec3d{r, 0, 0}};
+  return m;
+}
+
+double dist3(const Vec3<double>& a, const Vec3<double>& b) {
+  const Vec3<double> d = a - b;
+  return std::sqrt(sim::dot(d, d));
+}
+
+// sphere centres of the three kinds: anywhere, near grid vertices, on grid lines (stair edges and
+// risers lie on grid lines); heights from 2 r below the surface to 1.5 margins above contact
+Vec3<double> random_centre(const Heightfield& hf, std::mt19937_64& rng, int kind, double margin) {
+  std::uniform_real_distribution<double> u(-4.0, 4.0), small(-0.03, 0.03), gap(-2.0 * kR, 1.5 * margin);
+  double x = u(rng), y = u(rng);
+  const double res = hf.res();
+  if (kind == 1) {
+    x = std::round(x / res) * res + small(rng);
+    y = std::round(y / res) * res + small(rng);
+  } else if (kind == 2) {
+    x = std::round(x / res) * res + 1e-3 * small(rng);
+  }
+  return {x, y, double(hf.height(x, y)) + kR + gap(rng)};
+}
+
+struct Tally {
+  int active = 0, below = 0;
+};
+
+// the fast path against the FCL path on n random poses of one field
+Tally compare_with_fcl(const Heightfield& hf, int n, std::uint64_t seed, const std::string& what) {
+  const sim::Model m = sphere_model(kR);
+  sim::ContactParams p;
+  sim::FclWorkspace fw(m, p, hf.res());
+  const int cells = sim::sphere_block_cells(kR, p.margin, hf.res());
+  std::mt19937_64 rng(seed);
+  Tally t;
+  int failures = 0;
+  for (int i = 0; i < n && failures < 5; ++i) {
+    const Vec3<double> c = random_centre(hf, rng, i % 3, p.margin);
+    Contact<double> fast;
+    sim::sphere_heightfield_contact(hf, cells, c, kR, p.margin, fast);
+    Contact<double> ref;
+    sim::Pose<double> X{sim::identity3<double>(), c};
+    const int got = sim::fcl_geom_contacts(m, p, fw, 0, X, hf, false, &ref, 1);
+    const bool ok_active = fast.active == (got == 1);
+    bool ok = ok_active;
+    if (ok && got == 1) {
+      ok = dist3(fast.p, ref.p) < 1e-6 && dist3(fast.n, ref.n) < 1e-6 && std::fabs(fast.depth - ref.depth) < 1e-6;
+      ++t.active;
+      t.below += c.z < hf.height(c.x, c.y);
+    }
+    if (!ok) {
+      ++failures;
+      ADD_FAILURE() << what << " pose " << i << " c (" << c.x << ", " << c.y << ", " << c.z << "): fast active "
+                    << fast.active << " depth " << fast.depth << " p (" << fast.p.x << ", " << fast.p.y << ", "
+                    << fast.p.z << ") n (" << fast.n.x << ", " << fast.n.y << ", " << fast.n.z << "); fcl got " << got
+                    << " depth " << ref.depth << " p (" << ref.p.x << ", " << ref.p.y << ", " << ref.p.z << ") n ("
+                    << ref.n.x << ", " << ref.n.y << ", " << ref.n.z << ")";
+    }
+  }
+  return t;
+}
+
+TEST(SphereFastPath, BlockCells) {
+  EXPECT_EQ(sim::sphere_block_cells(kR, 0.01, 0.1), 2);
+  EXPECT_EQ(sim::sphere_block_cells(kR, 0.01, 0.05), 3);
+  EXPECT_EQ(sim::sphere_block_cells(0.05, 0.0, 0.1), 2);  // exactly one cell wide: still 2 blocks
+  EXPECT_THROW(sim::sphere_block_cells(kR, 0.01, 0.005), std::invalid_argument);
+  EXPECT_THROW(sim::sphere_block_cells(-1.0, 0.01, 0.1), std::invalid_argument);
+}
+
+// every terrain type at levels 1 and 3: 1e5 poses each (a third near vertices, a third on grid
+// lines, where stair edges and risers are), centres below the surface included
+TEST(SphereFastPath, MatchesFclOnEveryTerrain) {
+  for (int level : {1, 3})
+    for (TerrainType type : terrain::all_terrain_types()) {
+      if (type == TerrainType::Flat && level == 1) continue;
+      const Heightfield hf = field(type, level);
+      const std::string what = std::string(terrain::terrain_type_name(type)) + " level " + std::to_string(level);
+      const Tally t = compare_with_fcl(hf, 100000, 1000 + level * 10 + int(type), what);
+      // the sampling reaches contacts and centres under the surface
+      EXPECT_GT(t.active, 50000) << what;
+      EXPECT_GT(t.below, 1000) << what;
+    }
+}
+
+// a finer grid: the block grows from r / res at set-up (3 x 3 cells at 0.05 m)
+TEST(SphereFastPath, MatchesFclOnFinerStairs) {
+  terrain::GeneratorParams p;
+  p.half_size = 5.0;
+  p.resolution = 0.05;
+  const Heightfield hf = terrain::pyramid_stairs_field(p, 0.2);
+  compare_with_fcl(hf, 30000, 99, "stairs 0.05 m");
+}
+
+// flat ground and a slope: depth, normal and point by hand, centres above and below the surface
+TEST(SphereFastPath, AnalyticFlatAndSlope) {
+  const Heightfield flat = field(TerrainType::Flat, 0);
+  const int cells = sim::sphere_block_cells(kR, 0.01, 0.1);
+  for (double z : {0.04, kR, 0.01, 0.0, -0.01}) {
+    Contact<double> c;
+    sim::sphere_heightfield_contact(flat, cells, Vec3<double>{0.123, -0.456, z}, kR, 0.01, c);
+    EXPECT_TRUE(c.active) << z;
+    EXPECT_NEAR(c.depth, kR - z, 1e-12) << z;
+    EXPECT_NEAR(c.n.z, 1.0, 1e-12) << z;
+    EXPECT_NEAR(c.p.x, 0.123, 1e-12);
+    EXPECT_NEAR(c.p.y, -0.456, 1e-12);
+    EXPECT_NEAR(c.p.z, 0.0, 1e-12);
+  }
+  // slope_up level 3: gradient 0.4 on the face x > 1 (platform 2 m), |y| < x - 1
+  const Heightfield slope = field(TerrainType::SlopeUp, 3);
+  const double g = 0.4, s = std::sqrt(1 + g * g);
+  for (double d : {0.02, 0.0, -0.015}) {  // signed distance of the centre to the plane
+    const Vec3<double> foot{2.0, 0.05, 0.0};
+    const Vec3<double> nrm{-g / s, 0.0, 1.0 / s};
+    const Vec3<double> c = foot + Vec3<double>{0.0, 0.0, g * (foot.x - 1.0)} + d * nrm;
+    Contact<double> ct;
+    sim::sphere_heightfield_contact(slope, cells, c, kR, 0.01, ct);
+    EXPECT_NEAR(ct.depth, kR - d, 1e-6) << d;
+    EXPECT_LT(dist3(ct.n, nrm), 1e-6) << d;
+    EXPECT_NEAR(ct.p.z, slope.height(ct.p.x, ct.p.y), 1e-6);
+  }
+}
+
+TEST(SphereFastPath, FarAboveGivesNothing) {
+  const sim::Model m = sphere_model(kR);
+  sim::ContactParams p;
+  sim::FclWorkspace fw(m, p, 0.1);
+  for (TerrainType type : terrain::all_terrain_types()) {
+    const Heightfield hf = field(type, 3);
+    for (double lift : {0.0101, 0.05, 1.0}) {
+      const Vec3<double> c{0.7, -1.9, double(hf.max_height()) + kR + lift};
+      Contact<double> fast;
+      sim::sphere_heightfield_contact(hf, 2, c, kR, p.margin, fast);
+      EXPECT_FALSE(fast.active) << terrain::terrain_type_name(type) << " lift " << lift;
+      Contact<double> ref;
+      EXPECT_LE(sim::fcl_geom_contacts(m, p, fw, 0, {sim::identity3<double>(), c}, hf, lift > 0.5, &ref, 1), 0);
+    }
+  }
+}
+
+// ANYmal D standing: base height that puts the lowest foot centre at r above flat ground
+struct Anymal {
+  sim::Model m = robot::load_anymal_d();
+  sim::ContactParams p;
+  sim::ContactLayout layout{m, p};
+  std::vector<double> q = std::vector<double>(m.nq, 0.0);
+  Anymal() {
+    q[3] = 1.0;
+    const std::vector<double> j = robot::anymal_d_default_joint_angles(m);
+    for (int i = 0; i < m.njnt; ++i) q[7 + i] = j[i];
+  }
+  // foot centre heights at the base height z
+  double lowest_foot(double z) {
+    q[2] = z;
+    sim::Kinematics<double> k(m);
+    sim::forward_kinematics(m, k, q.data());
+    double lo = 1e9;
+    for (int g : layout.sphere_geoms) lo = std::min(lo, sim::geom_pose(m, k, g).p.z);
+    return lo;
+  }
+};
+
+TEST(DetectContacts, AnymalStandsOnFourFeet) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Flat, 0);
+  const double z = 1.0 - (a.lowest_foot(1.0) - kR);
+  a.q[2] = z;
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  sim::Kinematics<double> k(a.m);
+  sim::forward_kinematics(a.m, k, a.q.data());
+  std::vector<Contact<double>> slots(a.layout.nslot);
+  sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
+  ASSERT_EQ(a.layout.sphere_geoms.size(), 4u);
+  for (int s = 0; s < 4; ++s) {
+    EXPECT_TRUE(slots[s].active) << s;
+    EXPECT_NEAR(slots[s].depth, 0.0, 2e-3) << s;
+    EXPECT_NEAR(slots[s].n.z, 1.0, 1e-12);
+    EXPECT_EQ(slots[s].geom, a.layout.sphere_geoms[s]);
+    EXPECT_EQ(a.m.body_name[slots[s].body].substr(3), "SHANK");
+  }
+  for (int s = 4; s < a.layout.nslot; ++s) {
+    EXPECT_FALSE(slots[s].active) << s;
+    EXPECT_EQ(slots[s].body, -1);
+  }
+  // only the shanks' and thighs' lower geoms are near the ground at all: most are culled
+  EXPECT_EQ(ws.body_found, 0);
+  EXPECT_GT(ws.culled, 0);
+  // the FCL-only path agrees
+  std::vector<Contact<double>> ref(a.layout.nslot);
+  sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
+  for (int s = 0; s < a.layout.nslot; ++s) {
+    EXPECT_EQ(ref[s].active, slots[s].active) << s;
+    if (s < 4) {
+      EXPECT_NEAR(ref[s].depth, slots[s].depth, 1e-9);
+    }
+  }
+}
+
+TEST(DetectContacts, AnymalOnItsBackTouchesWithTheBase) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Flat, 0);
+  // upside down: rotation by pi about x; the lowest base point 5 mm under the ground
+  a.q[3] = 0.0;
+  a.q[4] = 1.0;
+  a.q[2] = 1.0;
+  sim::Kinematics<double> k(a.m);
+  sim::forward_kinematics(a.m, k, a.q.data());
+  double lo = 1e9;
+  for (int g = 0; g < a.m.ngeom; ++g)
+    if (a.m.geom_body[g] == 0) {
+      const sim::Pose<double> X = sim::geom_pose(a.m, k, g);
+      lo = std::min(lo, X.p.z - sim::geom_aabb_half_extents(a.m, g, X.R).z);
+    }
+  a.q[2] = 1.0 - lo - 0.005;
+  sim::forward_kinematics(a.m, k, a.q.data());
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  std::vector<Contact<double>> slots(a.layout.nslot);
+  sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
+  for (int s = 0; s < 4; ++s) EXPECT_FALSE(slots[s].active) << "foot " << s;
+  ASSERT_TRUE(slots[4].active);
+  for (int s = 4; s < a.layout.nslot; ++s) {
+    if (!slots[s].active) continue;
+    EXPECT_EQ(slots[s].body, 0) << "slot " << s << " geom " << a.m.geom_name[slots[s].geom];
+    EXPECT_NEAR(slots[s].n.z, 1.0, 1e-6);
+    EXPECT_LE(slots[s].depth, 0.005 + 1e-6);
+  }
+  EXPECT_NEAR(slots[4].depth, 0.005, 1e-6);
+}
+
+// float runs the same stage to ~1e-5 of double: ANYmal near rough ground, noisy joint angles
+TEST(DetectContacts, FloatAgreesWithDouble) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Rough, 3);
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  sim::Kinematics<double> kd(a.m);
+  sim::Kinematics<float> kf(a.m);
+  std::vector<Contact<double>> sd(a.layout.nslot);
+  std::vector<Contact<float>> sf(a.layout.nslot);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double z0 = 1.0 - (a.lowest_foot(1.0) - kR);
+  int compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<double> q = a.q;
+    q[0] = 3.0 * u(rng);
+    q[1] = 3.0 * u(rng);
+    q[2] = z0 + double(hf.height(q[0], q[1])) + 0.03 * u(rng);
+    for (int i = 0; i < a.m.njnt; ++i) q[7 + i] += 0.2 * u(rng);
+    std::vector<float> qf(q.begin(), q.end());
+    sim::forward_kinematics(a.m, kd, q.data());
+    sim::forward_kinematics(a.m, kf, qf.data());
+    sim::detect_contacts(a.m, a.layout, a.p, ws, kd, hf, sd.data());
+    sim::detect_contacts(a.m, a.layout, a.p, ws, kf, hf, sf.data());
+    for (int s = 0; s < 4; ++s) {
+      // away from the activation threshold both must agree on activity
+      if (std::fabs(sd[s].depth + a.p.margin) > 1e-4) {
+        EXPECT_EQ(bool(sf[s].active), sd[s].active) << trial;
+      }
+      if (!(sd[s].active && sf[s].active)) continue;
+      ++compared;
+      EXPECT_NEAR(sf[s].depth, sd[s].depth, 2e-5) << trial << " slot " << s;
+      EXPECT_LT(dist3({sf[s].p.x, sf[s].p.y, sf[s].p.z}, sd[s].p), 2e-5) << trial << " slot " << s;
+      EXPECT_LT(dist3({sf[s].n.x, sf[s].n.y, sf[s].n.z}, sd[s].n), 1e-3) << trial << " slot " << s;
+    }
+  }
+  EXPECT_GT(compared, 3000);
+}
+
+TEST(DetectContacts, RejectsAWorkspaceOfAnotherResolution) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Flat, 0);
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, 0.05);
+  sim::Kinematics<double> k(a.m);
+  sim::forward_kinematics(a.m, k, a.q.data());
+  std::vector<Contact<double>> slots(a.layout.nslot);
+  EXPECT_THROW(sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data()), std::invalid_argument);
+  EXPECT_THROW(sim::CollisionWorkspace(a.m, a.layout, a.p, 0.0), std::invalid_argument);
+}
+
+}  // namespace
