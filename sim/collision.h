@@ -12,10 +12,10 @@
 //     p     = the closest surface point (on a face, an edge or a vertex: stair edges included).
 //   Exact while the closest point lies within r + margin of c horizontally, i.e. for any contact
 //   with depth <= 2 r + margin.
-// - body slots (boxes, cylinders, and any sphere not given a fixed slot): FCL 0.7 in double against
-//   a local triangle patch of the field (sim/collision_fcl.h), after the O(1) height cull
-//   Heightfield::may_be_within(world AABB, margin). The shared slots receive the deepest merged
-//   contacts of all body geoms (see fcl_geom_contacts for the merge rule).
+// - body slots (boxes, cylinders): FCL 0.7 in double against a local patch of the field's triangles
+//   (sim/collision_fcl.h), after the O(1) height cull Heightfield::may_be_within(world AABB,
+//   margin). The shared slots receive the deepest merged contacts of all body geoms, deepest
+//   first (the merge rule: sim/collision_fcl.h).
 // Outside the grid both paths use the border cells (the field's own clamping): fields are sized so
 // that robots stay well inside (terrain/layout.h).
 #pragma once
@@ -68,8 +68,9 @@ struct CollisionWorkspace {
 // converted to S), deepest first, the rest of the slots cleared (active false, body/geom -1).
 // k holds the body poses (forward_kinematics), slots has layout.nslot entries. The field's
 // resolution and p.margin must be the ones ws was built for (std::invalid_argument otherwise).
-// Allocates nothing in Herd's code after set-up (FCL's libccd EPA allocates internally when a box
-// or cylinder penetrates a triangle).
+// Herd's code allocates nothing after set-up; FCL does, inside fcl::collide, for the body geoms
+// that pass the cull (its EPA allocates its simplex stores per call and Convex::findExtremeVertex a
+// visited array per support query); the sphere slots never call FCL.
 template <class S>
 void detect_contacts(const Model& m, const ContactLayout& layout, const ContactParams& p,
                      CollisionWorkspace& ws, const Kinematics<S>& k, const Heightfield& hf,

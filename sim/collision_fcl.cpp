@@ -309,14 +309,14 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
 }
 
 void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
-                         const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots) {
+                         const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots, bool cull) {
   FclWorkspace& f = *ws.fcl;
   const int ns = int(layout.sphere_geoms.size());
   // sphere slots by FCL's projection
   for (int s = 0; s < ns; ++s) {
     const int g = layout.sphere_geoms[s];
     Contact<double>& out = slots[s];
-    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, true, &out, 1);
+    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, &out, 1);
     if (got < 1) {
       out = Contact<double>{};
       out.n = {0.0, 0.0, 1.0};
@@ -330,7 +330,7 @@ void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const Cont
   // body slots as in detect_contacts
   int nfound = 0;
   for (int g : ws.body_geoms) {
-    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, true, f.found.data() + nfound,
+    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, f.found.data() + nfound,
                                       int(f.found.size()) - nfound);
     nfound += std::max(got, 0);
   }

@@ -94,8 +94,9 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
 void sort_deepest(Contact<double>* c, int n);
 
 // the FCL-only detection (oracle and benchmark baseline): as detect_contacts, but the sphere slots
-// too come from fcl_geom_contacts
+// too come from fcl_geom_contacts; cull = false hands every geom to the narrow phase
 void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
-                         const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots);
+                         const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots,
+                         bool cull = true);
 
 }  // namespace sim

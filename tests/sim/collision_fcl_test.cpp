@@ -157,6 +157,32 @@ TEST(FclPath, BoxAndCylinderOnASlope) {
   }
 }
 
+// a cylinder lying along a stair's top edge, 5 mm into the tread: moving up 5 mm frees it, so the
+// deepest contact is 5 mm up and no contact (feature or EPA) is deeper
+TEST(FclPath, CylinderOnAStairEdge) {
+  Fixture f;
+  const Heightfield hf = field(TerrainType::StairsUp, 3);
+  // the first riser along +x at y = 0.05: the cell where the height jumps; its top edge
+  double ridge = 0.0, top = 0.0;
+  for (int i = 0; i + 1 < hf.nx(); ++i) {
+    const double x = hf.origin_x() + i * hf.res();
+    if (x > 0.0 && hf.height(x + hf.res(), 0.05) > hf.height(x, 0.05) + 0.1) {
+      ridge = x + hf.res();
+      top = hf.height(ridge, 0.05);
+      break;
+    }
+  }
+  ASSERT_GT(ridge, 1.0);
+  const int n = f.run(kCyl, {rot_x(-M_PI / 2), {ridge, 0.05, top + kCr - 0.005}}, hf);
+  ASSERT_GE(n, 1);
+  EXPECT_NEAR(f.out[0].depth, 0.005, 1e-6);
+  EXPECT_NEAR(f.out[0].n.z, 1.0, 1e-9);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LE(f.out[i].depth, 0.005 + 1e-6) << i;
+    EXPECT_GT(f.out[i].n.z, 0.0) << i;
+  }
+}
+
 // random rotation from a uniform quaternion
 Mat3<double> random_rotation(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
