@@ -132,10 +132,6 @@ FclWorkspace::FclWorkspace(const Model& m, const ContactParams& p, double res) :
         gp.tris.emplace_back(v00, v10, v11);  // T0
         gp.tris.emplace_back(v00, v11, v01);  // T1
       }
-    gp.mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-    gp.mesh->beginModel(int(gp.tris.size()), int(gp.verts.size()));
-    gp.mesh->addSubModel(gp.verts, gp.tris);
-    gp.mesh->endModel();
     max_tris = std::max(max_tris, gp.tris.size());
   }
   // prisms: top (a, b, c), bottom, three walls; outward, counter-clockwise seen from outside
@@ -218,8 +214,9 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     return 1;
   }
 
-  // boxes and cylinders: FCL's GJK + EPA against the prism of every triangle whose AABB meets
-  // the shape's
+  // boxes and cylinders, per patch triangle whose AABB meets the shape's grown by the margin: the
+  // feature points within the margin of the triangle's plane and over the triangle are its
+  // contacts; with none, FCL decides
   const fcl::Transform3d tf = to_fcl(X);
   const fcl::Transform3d eye = fcl::Transform3d::Identity();
   int nfall = 0;
@@ -228,29 +225,23 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     const fcl::Triangle& tr = gp.tris[t];
     const fcl::Vector3d &a = gp.verts[tr[0]], &b = gp.verts[tr[1]], &c = gp.verts[tr[2]];
     const double top = std::max({a[2], b[2], c[2]}), bottom = std::min({a[2], b[2], c[2]}) - kPrismDepth;
-    if (std::max({a[0], b[0], c[0]}) < X.p.x - e.x || std::min({a[0], b[0], c[0]}) > X.p.x + e.x ||
-        std::max({a[1], b[1], c[1]}) < X.p.y - e.y || std::min({a[1], b[1], c[1]}) > X.p.y + e.y ||
-        top < X.p.z - e.z || bottom > X.p.z + e.z)
+    if (std::max({a[0], b[0], c[0]}) < X.p.x - e.x - margin || std::min({a[0], b[0], c[0]}) > X.p.x + e.x + margin ||
+        std::max({a[1], b[1], c[1]}) < X.p.y - e.y - margin || std::min({a[1], b[1], c[1]}) > X.p.y + e.y + margin ||
+        top < X.p.z - e.z - margin || bottom > X.p.z + e.z)
       continue;
-    std::vector<fcl::Vector3d>& pv = *ws.prism_verts[t];
-    pv[0] = a;
-    pv[1] = b;
-    pv[2] = c;
-    pv[3] = fcl::Vector3d(a[0], a[1], bottom);
-    pv[4] = fcl::Vector3d(b[0], b[1], bottom);
-    pv[5] = fcl::Vector3d(c[0], c[1], bottom);
-    ws.cres.clear();
-    if (fcl::collide(gp.shape.get(), tf, ws.prisms[t].get(), eye, ws.creq, ws.cres) == 0) continue;
-    // the contact manifold on this triangle: the shape's feature points under its plane whose
-    // projection along the face normal falls inside the triangle (exact on planar ground)
+    // the contact manifold on this triangle: the shape's feature points under its plane (or above
+    // it by less than the margin) whose projection along the face normal falls inside the
+    // triangle (exact on planar ground)
     const Vec3<double>& nf = ws.face_n[t];
     const Vec3<double> A = to_vec(a), B = to_vec(b), C = to_vec(c);
     Vec3<double> feat[8];
     const int nfeat = feature_points(m, g, X, nf, feat);
     int on_face = 0;
+    double deepest = -1e300;
     for (int i = 0; i < nfeat; ++i) {
       const double depth = dot(nf, A - feat[i]);
-      if (!(depth > 0.0) || depth > kPrismDepth) continue;
+      deepest = std::max(deepest, depth);
+      if (!(depth > -margin) || depth > kPrismDepth) continue;
       const Vec3<double> q = feat[i] + depth * nf;
       if (dot(cross(B - A, q - A), nf) < -1e-12 || dot(cross(C - B, q - B), nf) < -1e-12 ||
           dot(cross(A - C, q - C), nf) < -1e-12)
@@ -259,19 +250,48 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
       ++on_face;
     }
     ws.tri_features[t] = char(on_face > 0);
-    if (on_face > 0) continue;
-    // no feature over the triangle (an edge of the shape across it): FCL's EPA contact.
-    // FCL 0.7 with GST_INDEP: EPA's normal in the shape's frame, from the shape into the prism;
-    // penetration_depth = -depth; pos = the midpoint of the witness points, world frame
-    const fcl::Contactd& fc = ws.cres.getContact(0);
-    const Vec3<double> nn = -(X.R * unit(to_vec(fc.normal)));
-    const double depth = -fc.penetration_depth;
-    // separations through a prism's wall or bottom are not terrain contacts
-    if (!(depth > 0.0) || dot(nn, nf) < kMinFaceNormalDot) continue;
+    // the deepest feature is the shape's support along -nf: further above the plane than the
+    // margin, the triangle cannot touch
+    if (on_face > 0 || !(deepest > -margin)) continue;
+    // FCL against the triangle's prism: GJK + EPA when the support is under the plane, else the
+    // distance (a gap within the margin)
+    std::vector<fcl::Vector3d>& pv = *ws.prism_verts[t];
+    pv[0] = a;
+    pv[1] = b;
+    pv[2] = c;
+    pv[3] = fcl::Vector3d(a[0], a[1], bottom);
+    pv[4] = fcl::Vector3d(b[0], b[1], bottom);
+    pv[5] = fcl::Vector3d(c[0], c[1], bottom);
+    ws.cres.clear();
+    if (deepest > 0.0 && fcl::collide(gp.shape.get(), tf, ws.prisms[t].get(), eye, ws.creq, ws.cres) > 0) {
+      // an edge of the shape across the triangle: FCL's EPA contact. FCL 0.7 with GST_INDEP:
+      // EPA's normal in the shape's frame, from the shape into the prism; penetration_depth =
+      // -depth; pos = the midpoint of the witness points, world frame
+      const fcl::Contactd& fc = ws.cres.getContact(0);
+      const Vec3<double> nn = -(X.R * unit(to_vec(fc.normal)));
+      const double depth = -fc.penetration_depth;
+      // separations through a prism's wall or bottom are not terrain contacts
+      if (!(depth > 0.0) || dot(nn, nf) < kMinFaceNormalDot) continue;
+      ws.fallback_tri[nfall] = t;
+      ws.fallback[nfall++] = Contact<double>{to_vec(fc.pos) + (0.5 * depth) * nn, nn, depth, body, g, true};
+      continue;
+    }
+    ws.dres.clear();
+    const double d = fcl::distance(gp.shape.get(), tf, ws.prisms[t].get(), eye, ws.dreq, ws.dres);
+    if (!(d >= 0.0 && d < margin)) continue;
+    // the terrain point is the one on the prism (not above the plane; FCL 0.7's point order
+    // depends on the pair)
+    const Vec3<double> q0 = to_vec(ws.dres.nearest_points[0]), q1 = to_vec(ws.dres.nearest_points[1]);
+    const bool first = dot(nf, q0 - A) <= dot(nf, q1 - A);
+    const Vec3<double> pt = first ? q0 : q1, ps = first ? q1 : q0;
+    const Vec3<double> dv = ps - pt;
+    const double len = std::sqrt(dot(dv, dv));
+    const Vec3<double> nn = len > 1e-9 ? (1.0 / len) * dv : nf;
+    if (dot(nn, nf) < kMinFaceNormalDot) continue;
     ws.fallback_tri[nfall] = t;
-    ws.fallback[nfall++] = Contact<double>{to_vec(fc.pos) + (0.5 * depth) * nn, nn, depth, body, g, true};
+    ws.fallback[nfall++] = Contact<double>{pt, nn, -d, body, g, true};
   }
-  // EPA contacts of triangles coplanar with one that gave feature contacts are the same plane,
+  // FCL contacts of triangles coplanar with one that gave feature contacts are the same plane,
   // already covered exactly: dropped
   for (int f = 0; f < nfall; ++f) {
     const int t = ws.fallback_tri[f];
@@ -283,25 +303,6 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
       covered = dot(ws.face_n[u], ws.face_n[t]) > 1.0 - 1e-12 && std::fabs(dot(ws.face_n[u], d)) < 1e-9;
     }
     if (!covered) ws.cand[n++] = ws.fallback[f];
-  }
-  if (n == 0) {
-    // no penetration: a gap within the margin is a speculative contact (distance to the
-    // triangles, the patch's tree refit to the new vertices)
-    gp.mesh->beginReplaceModel();
-    gp.mesh->replaceSubModel(gp.verts);
-    gp.mesh->endReplaceModel(true, true);
-    ws.dres.clear();
-    const double d = fcl::distance(gp.mesh.get(), fcl::Transform3d::Identity(), gp.shape.get(), tf, ws.dreq, ws.dres);
-    if (d >= 0.0 && d < margin) {
-      const Vec3<double> q0 = to_vec(ws.dres.nearest_points[0]), q1 = to_vec(ws.dres.nearest_points[1]);
-      // the terrain point is the one on the surface (FCL 0.7's point order depends on the pair)
-      const bool first = std::fabs(q0.z - hf.height(q0.x, q0.y)) <= std::fabs(q1.z - hf.height(q1.x, q1.y));
-      const Vec3<double> pt = first ? q0 : q1, ps = first ? q1 : q0;
-      const int t = std::clamp(int(first ? ws.dres.b1 : ws.dres.b2), 0, ntri - 1);
-      const Vec3<double> dv = ps - pt;
-      const Vec3<double> nn = d > 1e-9 ? (1.0 / std::sqrt(dot(dv, dv))) * dv : ws.face_n[t];
-      ws.cand[n++] = Contact<double>{pt, nn, -d, body, g, true};
-    }
   }
   const int kept = merge(ws.cand.data(), n, kMergeDistance, std::min(kMaxGeomContacts, max_out));
   std::copy(ws.cand.data(), ws.cand.data() + kept, out);

@@ -3,20 +3,23 @@
 //
 // Per geom and call: the O(1) cull (Heightfield::may_be_within on the geom's world AABB grown by the
 // margin), then the patch of cells x cells grid cells under the AABB (cells fixed per geom from its
-// bounding radius, so the patch keeps its topology: its vertices are replaced, nothing is rebuilt;
-// its OBBRSS tree is refit only for the gap query), then:
-// - boxes, cylinders: fcl::collide with FCL's GJK + EPA (GST_INDEP) finds the triangles the shape
-//   intersects: each patch triangle whose AABB meets the shape's is tested as its prism (the
-//   triangle extruded kPrismDepth down, an fcl::Convexd with its vertices updated in place: the
-//   solid under the surface, as MuJoCo's hfield collider builds it). On an intersected triangle
-//   the contacts are the shape's feature points (box corners; per cylinder cap the rim point
-//   deepest along the face normal) that lie under the triangle's plane with their projection
-//   along the face normal inside the triangle: n = face normal, depth = the point's distance
-//   under the plane, p = its projection (exact on planar ground: flat, slopes, treads, risers).
-//   Only when no feature point lies over an intersected triangle (an edge of the shape across it,
-//   e.g. a shank on a stair edge) the triangle gives FCL's own EPA contact, kept when its normal
-//   is within 60 degrees of the face normal (EPA also separates sideways through prism walls),
-//   and dropped when the triangle is coplanar with one that gave feature contacts.
+// bounding radius, so the patch keeps its topology: its vertices are replaced, nothing is rebuilt),
+// then:
+// - boxes, cylinders: per patch triangle whose AABB meets the shape's (grown by the margin), the
+//   contacts are the shape's feature points (box corners; per cylinder cap the rim point deepest
+//   along the face normal) under the triangle's plane or above it by less than the margin, with
+//   their projection along the face normal inside the triangle: n = face normal, depth = the
+//   point's distance under the plane (< 0: a gap), p = its projection. Exact on planar ground
+//   (flat, slopes, treads, risers). A triangle with no such point but with the shape's support
+//   (its deepest feature) within the margin of its plane goes to FCL, against the triangle's
+//   prism (the triangle extruded kPrismDepth down, an fcl::Convexd with its vertices updated in
+//   place: the solid under the surface, as MuJoCo's hfield collider builds it): an edge of the
+//   shape across the triangle, e.g. a shank on a stair edge. Support under the plane:
+//   fcl::collide, GJK + EPA (GST_INDEP), FCL's EPA contact; otherwise (or no hit):
+//   fcl::distance, a gap d < margin gives depth -d, n = (shape point - prism point) / d. FCL
+//   contacts are kept when their normal is within 60 degrees of the face normal (EPA also
+//   separates sideways through prism walls) and dropped when the triangle is coplanar with one
+//   that gave feature contacts (that plane is covered exactly).
 //   Why not FCL's contacts alone (measured by the flat and slope tests): per triangle or prism
 //   FCL returns the minimal translation separating the shape from that one piece, which near the
 //   rim of the contact patch leaves sideways through the piece's edge: a box corner 10 mm into a
@@ -29,8 +32,6 @@
 //   FCL is called only through its compiled entry points (fcl::collide, fcl::distance): its
 //   header templates instantiated under Herd's AVX-512 flags answer wrongly (GJKSolver_indep::
 //   shapeIntersect found no hit for a box 1 cm into a prism; libfcl's own collide() finds it).
-//   When FCL finds no contact: fcl::distance with nearest points; a gap d < margin is one contact
-//   with depth -d, n = (shape point - terrain point) / d.
 // - spheres (the oracle of the fast path, and the FCL-only baseline): FCL 0.7's mesh-sphere
 //   contact is unusable here (its sphereTriangleIntersect returns depth -(r - d), and on edges the
 //   last edge within the radius rather than the nearest: a sphere 1 cm into flat ground got a
@@ -62,7 +63,6 @@ struct FclGeomPatch {
   std::shared_ptr<fcl::CollisionGeometryd> shape;      // Boxd, Cylinderd or Sphered
   std::shared_ptr<fcl::Boxd> box;                      // the shape when a box
   std::shared_ptr<fcl::Cylinderd> cylinder;            // the shape when a cylinder
-  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh;   // 2 cells^2 triangles, fixed topology (gaps)
   std::vector<fcl::Vector3d> verts;                    // (cells + 1)^2 vertices, x fastest
   std::vector<fcl::Triangle> tris;                     // T0, T1 of each cell (sim/heightfield.h)
 };

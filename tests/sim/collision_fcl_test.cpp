@@ -109,20 +109,25 @@ TEST(FclPath, BoxAndCylinderOnFlatGround) {
   expect_contacts(f, n, hf, 0.008, up, "cylinder upright");
   n = f.run(kCyl, {rot_x(-M_PI / 2), {0.31, 0.02, kCr - 0.008}}, hf);
   expect_contacts(f, n, hf, 0.008, up, "cylinder lying");
-  // a gap within the margin: one speculative contact; beyond it nothing; far above: culled
+  // a gap within the margin: speculative contacts at the four bottom corners; beyond it nothing;
+  // far above: culled
   n = f.run(kBox, {sim::identity3<double>(), {0.13, -0.07, kHz + 0.005}}, hf);
-  ASSERT_EQ(n, 1);
-  EXPECT_NEAR(f.out[0].depth, -0.005, 1e-9);
-  EXPECT_LT(norm(f.out[0].n - up), 1e-9);
-  EXPECT_NEAR(f.out[0].p.z, 0.0, 1e-9);
+  ASSERT_EQ(n, 4);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(f.out[i].depth, -0.005, 1e-9);
+    EXPECT_LT(norm(f.out[i].n - up), 1e-9);
+    EXPECT_NEAR(f.out[i].p.z, 0.0, 1e-9);
+  }
   EXPECT_LE(f.run(kBox, {sim::identity3<double>(), {0.13, -0.07, kHz + 0.02}}, hf), 0);
   EXPECT_EQ(f.run(kBox, {sim::identity3<double>(), {0.13, -0.07, kHz + 0.02}}, hf, false), 0);
-  // a tilted box 4 mm above the ground: the gap contact at its lowest edge
+  // a tilted box 4 mm above the ground: gap contacts at the two corners of its lowest edge
   n = f.run(kBox, {R, {0.13, -0.07, ez + 0.004}}, hf);
-  ASSERT_EQ(n, 1);
-  EXPECT_NEAR(f.out[0].depth, -0.004, 1e-9);
-  EXPECT_LT(norm(f.out[0].n - up), 1e-9);
-  EXPECT_NEAR(f.out[0].p.z, 0.0, 1e-9);
+  ASSERT_EQ(n, 2);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(f.out[i].depth, -0.004, 1e-9);
+    EXPECT_LT(norm(f.out[i].n - up), 1e-9);
+    EXPECT_NEAR(f.out[i].p.z, 0.0, 1e-9);
+  }
   EXPECT_EQ(f.run(kBox, {sim::identity3<double>(), {0.13, -0.07, 1.0}}, hf), -1);
   EXPECT_EQ(f.run(kBox, {sim::identity3<double>(), {0.13, -0.07, 1.0}}, hf, false), 0);
 }
@@ -173,7 +178,7 @@ TEST(FclPath, CylinderOnAStairEdge) {
     }
   }
   ASSERT_GT(ridge, 1.0);
-  const int n = f.run(kCyl, {rot_x(-M_PI / 2), {ridge, 0.05, top + kCr - 0.005}}, hf);
+  int n = f.run(kCyl, {rot_x(-M_PI / 2), {ridge, 0.05, top + kCr - 0.005}}, hf);
   ASSERT_GE(n, 1);
   EXPECT_NEAR(f.out[0].depth, 0.005, 1e-6);
   EXPECT_NEAR(f.out[0].n.z, 1.0, 1e-9);
@@ -181,6 +186,18 @@ TEST(FclPath, CylinderOnAStairEdge) {
     EXPECT_LE(f.out[i].depth, 0.005 + 1e-6) << i;
     EXPECT_GT(f.out[i].n.z, 0.0) << i;
   }
+  // 1 cm in front of the edge and 4 mm above the tread: no feature lies over a triangle within
+  // the margin, FCL's distance gives the gap to the edge line, |axis - edge| - r, along that line
+  const Vec3<double> axis{ridge - 0.01, 0.05, top + kCr + 0.004};
+  n = f.run(kCyl, {rot_x(-M_PI / 2), axis}, hf);
+  const Vec3<double> to_axis = axis - Vec3<double>{ridge, 0.05, top};
+  const double gap = norm({to_axis.x, 0.0, to_axis.z}) - kCr;
+  ASSERT_GE(n, 1);
+  EXPECT_NEAR(f.out[0].depth, -gap, 1e-6);
+  // FCL's GJK distance (libccd): the gap to 1e-6, its witness points to ~1e-4 m
+  EXPECT_LT(norm(f.out[0].n - (1.0 / norm(to_axis)) * Vec3<double>{to_axis.x, 0.0, to_axis.z}), 5e-3);
+  EXPECT_NEAR(f.out[0].p.x, ridge, 1e-4);
+  EXPECT_NEAR(f.out[0].p.z, top, 1e-4);
 }
 
 // random rotation from a uniform quaternion
