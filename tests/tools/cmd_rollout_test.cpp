@@ -1,0 +1,88 @@
+// herd rollout, run as a user would (popen of $HERD_BIN)
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct HerdRun {
+  int status;
+  std::string out;  // stdout (stderr too when merged)
+};
+
+HerdRun herd(const std::string& args, bool merge_stderr = true) {
+  const char* bin = std::getenv("HERD_BIN");
+  EXPECT_NE(bin, nullptr) << "HERD_BIN is not set";
+  HerdRun r{-1, ""};
+  if (!bin) return r;
+  std::string cmd = std::string("'") + bin + "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::vector<nlohmann::json> lines(const std::string& out) {
+  std::vector<nlohmann::json> v;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) v.push_back(nlohmann::json::parse(line));
+  return v;
+}
+
+}  // namespace
+
+TEST(CmdRollout, OneJsonLinePerPolicyStepWithTheKeys) {
+  const HerdRun r = herd("rollout --terrain flat --envs 3 --seconds 0.5 --action zero --env 1", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto js = lines(r.out);
+  ASSERT_EQ(js.size(), 25u) << r.out;  // 0.5 s / 0.02 s
+  for (const char* key : {"t", "base_z_mean", "base_z_min", "contacts_mean", "normal_force_mean", "max_penetration",
+                          "nan_count", "fallen", "env", "base_pos", "base_quat"})
+    EXPECT_TRUE(js.back().contains(key)) << key;
+  EXPECT_NEAR(js[0]["t"].get<double>(), 0.02, 1e-9);
+  EXPECT_NEAR(js.back()["t"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(js.back()["base_pos"].size(), 3u);
+  EXPECT_EQ(js.back()["base_quat"].size(), 4u);
+  // dropped from 0.6 m and held: standing on its feet after 0.5 s, nothing fallen or non-finite
+  EXPECT_GT(js.back()["base_z_min"].get<double>(), 0.4);
+  EXPECT_GE(js.back()["contacts_mean"].get<double>(), 4.0);
+  EXPECT_EQ(js.back()["nan_count"].get<int>(), 0);
+  EXPECT_EQ(js.back()["fallen"].get<int>(), 0);
+  EXPECT_NEAR(js.back()["base_pos"][2].get<double>(), js.back()["base_z_mean"].get<double>(), 0.05);
+}
+
+TEST(CmdRollout, WithoutEnvNoEnvKeys) {
+  const HerdRun r = herd("rollout --terrain rough --level 1 --envs 2 --seconds 0.04 --action random --seed 3", false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto js = lines(r.out);
+  ASSERT_EQ(js.size(), 2u);
+  EXPECT_FALSE(js[0].contains("base_pos"));
+}
+
+TEST(CmdRollout, OverridesApplyAndUnknownKeyIsNamed) {
+  const HerdRun ok = herd("rollout --terrain flat --envs 1 --seconds 0.04 kp=300 kd=5 solver.iterations=50 mu=0.8", false);
+  EXPECT_EQ(ok.status, 0) << ok.out;
+  const HerdRun bad = herd("rollout --terrain flat --envs 1 --seconds 0.04 no_such_key=3");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("no_such_key"), std::string::npos) << bad.out;
+  const HerdRun nan = herd("rollout --terrain flat --envs 1 --seconds 0.04 kp=abc");
+  EXPECT_NE(nan.status, 0);
+  EXPECT_NE(nan.out.find("kp"), std::string::npos) << nan.out;
+  const HerdRun range = herd("rollout --terrain flat --envs 1 --seconds 0.04 solver.iterations=0");
+  EXPECT_NE(range.status, 0);
+  EXPECT_NE(range.out.find("solver.iterations"), std::string::npos) << range.out;
+  const HerdRun action = herd("rollout --terrain flat --envs 1 --seconds 0.04 --action dance");
+  EXPECT_NE(action.status, 0);
+  EXPECT_NE(action.out.find("dance"), std::string::npos) << action.out;
+}

@@ -1,0 +1,88 @@
+// herd rollout: N robots dropped at the stand pose on one terrain, stepped by Herd's physics step
+// (tools/support/rollout.h, the code path training uses), one JSON line of aggregates per policy step.
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "robot/anymal_d.h"
+#include "terrain/layout.h"
+#include "tools/command.h"
+#include "tools/support/rollout.h"
+
+namespace {
+
+struct Options {
+  std::string terrain;
+  int level = 0;
+  int envs = 16;
+  double seconds = 1.0;
+  std::string action = "zero";
+  std::uint64_t seed = 1;
+  int env = -1;
+  std::vector<std::string> overrides;
+};
+
+void run(const Options& o) {
+  tools::RolloutConfig c;
+  for (const std::string& kv : o.overrides) tools::apply_override(c, kv);
+  tools::RolloutRun r;
+  r.key = terrain::normalize({terrain::parse_terrain_type(o.terrain), o.level});
+  r.envs = o.envs;
+  r.seconds = o.seconds;
+  r.action = tools::parse_rollout_action(o.action);
+  r.seed = o.seed;
+  if (o.envs < 1) throw std::invalid_argument("--envs " + std::to_string(o.envs) + " must be >= 1");
+  if (!(o.seconds > 0.0) || o.seconds > 1e6)
+    throw std::invalid_argument("--seconds " + std::to_string(o.seconds) + " must be in (0, 1e6]");
+  if (o.env < -1 || o.env >= o.envs)
+    throw std::invalid_argument("--env " + std::to_string(o.env) + " is not in [0, " + std::to_string(o.envs) + ")");
+  const sim::Model m = robot::load_anymal_d();
+  const terrain::TerrainSet set(terrain::LayoutParams{}, {r.key}, o.seed);
+  tools::run_rollout(m, c, set, r, [&](const tools::StepStats& s, const tools::RolloutEnvs& envs) {
+    nlohmann::json j;
+    j["t"] = s.t;
+    j["base_z_mean"] = s.base_z_mean;
+    j["base_z_min"] = s.base_z_min;
+    j["contacts_mean"] = s.contacts_mean;
+    j["normal_force_mean"] = s.normal_force_mean;
+    j["max_penetration"] = s.max_penetration;
+    j["max_foot_penetration"] = s.max_foot_penetration;
+    j["nan_count"] = s.nan_count;
+    j["fallen"] = s.fallen;
+    j["fallen_ever"] = s.fallen_ever;
+    if (o.env >= 0) {
+      const auto& q = envs.state(o.env).q;
+      j["env"] = o.env;
+      j["base_pos"] = {q[0], q[1], q[2]};
+      j["base_quat"] = {q[3], q[4], q[5], q[6]};
+    }
+    std::printf("%s\n", j.dump().c_str());
+    std::fflush(stdout);
+  });
+}
+
+const bool registered = tools::register_command(
+    "rollout",
+    "step N robots from the stand pose with Herd's physics; one JSON line of aggregates per policy step",
+    [](CLI::App& sub) {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--terrain", o->terrain, "flat | stairs_up | stairs_down | slope_up | slope_down | rough")
+          ->required();
+      sub.add_option("--level", o->level, "terrain level 0..3 (default 0)");
+      sub.add_option("--envs", o->envs, "number of robots (default 16)");
+      sub.add_option("--seconds", o->seconds, "simulated time, s (default 1)");
+      sub.add_option("--action", o->action, "zero (hold the default pose) | random (uniform in [-1, 1])");
+      sub.add_option("--seed", o->seed, "seed of the terrain, the spawns and the actions (default 1)");
+      sub.add_option("--env", o->env, "also print this env's base position and quaternion");
+      sub.add_option("overrides", o->overrides,
+                     "key=value settings: dt, solver.iterations, solver.erp, solver.slop, contact.margin, "
+                     "contact.body_slots, gravity.x|y|z, motor.saturation|effort|vmax, kp, kd, mu, "
+                     "added_base_mass, decimation, action_scale, spawn_height, fall_height, fall_tilt");
+      sub.callback([o] { run(*o); });
+    });
+
+}  // namespace
