@@ -21,6 +21,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 # no FMA contraction: the scalar float path and the lanes must agree bit for bit
 add_compile_options(-ffp-contract=off -Wall -Wextra)
+# GCC 12's basic-block SLP vectorizer fuses a*b +- c into vfmaddsub despite -ffp-contract=off (seen
+# in the quaternion product: the scalar float path then differs from the lanes); turn it off
+add_compile_options(-fno-tree-slp-vectorize)
 if(HERD_SIMD STREQUAL "avx512")
   add_compile_options(-mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma -mbmi2)
 elseif(HERD_SIMD STREQUAL "avx2")

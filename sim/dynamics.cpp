@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/lane.h"
+
 namespace sim {
 
 std::vector<int> dof_parents(const Model& m) {
@@ -278,5 +280,13 @@ template void aba<double>(const Model&, Workspace<double>&, const double*, const
 template void aba<float>(const Model&, Workspace<float>&, const float*, const float*, const float*, float*);
 template Energy<double> energy<double>(const Model&, Workspace<double>&, const double*, const double*);
 template Energy<float> energy<float>(const Model&, Workspace<float>&, const float*, const float*);
+
+template struct Workspace<Lane>;
+template void rnea<Lane>(const Model&, Workspace<Lane>&, const Lane*, const Lane*, const Lane*, Lane*);
+template void crba<Lane>(const Model&, Workspace<Lane>&, const Lane*, Lane*);
+template void ltdl_factor<Lane>(const Model&, const Workspace<Lane>&, Lane*);
+template void ltdl_solve<Lane>(const Model&, const Workspace<Lane>&, const Lane*, Lane*);
+template void aba<Lane>(const Model&, Workspace<Lane>&, const Lane*, const Lane*, const Lane*, Lane*);
+template Energy<Lane> energy<Lane>(const Model&, Workspace<Lane>&, const Lane*, const Lane*);
 
 }  // namespace sim

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/lane.h"
+
 namespace sim {
 
 template <class S>
@@ -42,5 +44,8 @@ template void integrate_position<double>(const Model&, double*, const double*, d
 template void integrate_position<float>(const Model&, float*, const float*, float);
 template void semi_implicit_euler<double>(const Model&, double*, double*, Workspace<double>&, const double*, double);
 template void semi_implicit_euler<float>(const Model&, float*, float*, Workspace<float>&, const float*, float);
+
+template void integrate_position<Lane>(const Model&, Lane*, const Lane*, Lane);
+template void semi_implicit_euler<Lane>(const Model&, Lane*, Lane*, Workspace<Lane>&, const Lane*, Lane);
 
 }  // namespace sim

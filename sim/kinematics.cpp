@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/lane.h"
+
 namespace sim {
 
 namespace {
@@ -94,5 +96,10 @@ template void forward_kinematics<double>(const Model&, Kinematics<double>&, cons
 template void forward_kinematics<float>(const Model&, Kinematics<float>&, const float*);
 template void forward_kinematics<double>(const Model&, Kinematics<double>&, const double*, const double*);
 template void forward_kinematics<float>(const Model&, Kinematics<float>&, const float*, const float*);
+
+template struct Tree<Lane>;
+template struct Kinematics<Lane>;
+template void forward_kinematics<Lane>(const Model&, Kinematics<Lane>&, const Lane*);
+template void forward_kinematics<Lane>(const Model&, Kinematics<Lane>&, const Lane*, const Lane*);
 
 }  // namespace sim

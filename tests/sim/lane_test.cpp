@@ -1,0 +1,227 @@
+// The lane rule: W envs with different states in one Lane block give, in every lane, the scalar float
+// path's results bit for bit (FK, RNEA, CRBA, LTDL, ABA, energy, 1000 semi-implicit Euler steps).
+#include "sim/lane.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "robot/anymal_d.h"
+#include "robot/urdf.h"
+#include "sim/dynamics.h"
+#include "sim/integrate.h"
+#include "sim/kinematics.h"
+#include "tests/sim/test_models.h"
+
+namespace {
+
+using sim::Lane;
+using sim::Model;
+constexpr int W = sim::kLaneWidth;
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
+
+// W scalar float vectors -> one vector of Lane (lane i = env i)
+std::vector<Lane> pack(const std::vector<std::vector<float>>& envs) {
+  std::vector<Lane> r(envs[0].size());
+  for (size_t k = 0; k < r.size(); ++k)
+    for (int i = 0; i < W; ++i) r[k].set(i, envs[i][k]);
+  return r;
+}
+
+std::vector<float> to_float(const std::vector<double>& x) { return std::vector<float>(x.begin(), x.end()); }
+
+// counts the entries of lane i of `lanes` that differ in bits from env i's scalar `ref`
+void expect_lanes_equal(const std::vector<Lane>& lanes, const std::vector<std::vector<float>>& ref,
+                        const std::string& what) {
+  int bad = 0;
+  for (int i = 0; i < W; ++i)
+    for (size_t k = 0; k < lanes.size(); ++k)
+      if (!same_bits(lanes[k][i], ref[i][k]) && bad++ < 5)
+        ADD_FAILURE() << what << "[" << k << "] lane " << i << ": " << lanes[k][i] << " vs " << ref[i][k];
+  EXPECT_EQ(bad, 0) << what;
+}
+
+// the models: ANYmal D (when the robot description is present) and a random tree with prismatic joints
+std::vector<Model> models() {
+  std::vector<Model> ms;
+  ms.push_back(sim::test::random_tree(7, 9, 0.4));
+  ms.push_back(sim::test::anymal_shaped(3));
+  ms.push_back(robot::load_urdf(robot::anymal_d_urdf_path()));
+  return ms;
+}
+
+struct Envs {
+  std::vector<std::vector<float>> q, v, x;  // x: tau or qacc
+};
+Envs random_envs(const Model& m, unsigned seed, double vscale, double tscale) {
+  Envs e;
+  for (int i = 0; i < W; ++i) {
+    auto s = sim::test::random_state(m, seed + 101 * i, vscale, tscale);
+    e.q.push_back(to_float(s.q));
+    e.v.push_back(to_float(s.v));
+    e.x.push_back(to_float(s.tau));
+  }
+  return e;
+}
+
+}  // namespace
+
+// min/max follow std::fmin/std::fmax on NaN and signed zeros; sqrt, sin, cos match the scalar calls
+TEST(Lane, HelpersMatchScalarFloat) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> vals{0.0f, -0.0f, 1.0f, -1.5f, nan, -nan, inf, -inf, 1e-38f, 3.3e7f, 0.7853982f,
+                                -2.5e3f, 1e-45f, 123.456f, -7.25f, 6.2831855f};
+  for (size_t ia = 0; ia < vals.size(); ++ia) {
+    Lane a, b;
+    for (int i = 0; i < W; ++i) {
+      a.set(i, vals[(ia + i) % vals.size()]);
+      b.set(i, vals[(ia * 7 + 3 * i + 1) % vals.size()]);
+    }
+    Lane mn = sim::min(a, b), mx = sim::max(a, b), sq = sim::sqrt(a), ab = sim::abs(a), fl = sim::floor(a);
+    Lane sn = sim::sin(a), cs = sim::cos(a), s2, c2;
+    sim::sin_cos(a, s2, c2);
+    Lane sel = sim::select(a < b, a, b), dv = a / b;
+    for (int i = 0; i < W; ++i) {
+      float x = a[i], y = b[i];
+      float s, c;
+      sim::sin_cos(x, s, c);
+      EXPECT_TRUE(same_bits(mn[i], sim::min(x, y))) << x << " " << y;
+      EXPECT_TRUE(same_bits(mx[i], sim::max(x, y))) << x << " " << y;
+      EXPECT_TRUE(same_bits(sq[i], sim::sqrt(x))) << x;
+      EXPECT_TRUE(same_bits(ab[i], sim::abs(x))) << x;
+      EXPECT_TRUE(same_bits(fl[i], std::floor(x))) << x;
+      EXPECT_TRUE(same_bits(sn[i], sim::sin(x))) << x;
+      EXPECT_TRUE(same_bits(cs[i], sim::cos(x))) << x;
+      EXPECT_TRUE(same_bits(s2[i], s)) << x;
+      EXPECT_TRUE(same_bits(c2[i], c)) << x;
+      EXPECT_TRUE(same_bits(sel[i], sim::select(x < y, x, y))) << x << " " << y;
+      EXPECT_TRUE(same_bits(dv[i], x / y)) << x << " " << y;
+    }
+  }
+  // broadcasts convert as float(d)
+  EXPECT_TRUE(same_bits(Lane(0.1)[W - 1], static_cast<float>(0.1)));
+  EXPECT_TRUE(same_bits(sim::tiny<Lane>()[0], sim::tiny<float>()));
+}
+
+TEST(Lane, MaskAndIntegerLanes) {
+  Lane a, b;
+  for (int i = 0; i < W; ++i) a.set(i, float(i)), b.set(i, float(W - 1 - i));
+  sim::LaneMask m = a < b;
+  for (int i = 0; i < W; ++i) EXPECT_EQ(m[i], i < W - 1 - i);
+  EXPECT_EQ(sim::any_of(a > b), W > 1);
+  EXPECT_TRUE(sim::all_of(a == a));
+  EXPECT_TRUE(sim::none_of(a != a));
+  // gather of per-lane indices and truncation as static_cast<int>
+  std::vector<float> table(3 * W);
+  for (int k = 0; k < 3 * W; ++k) table[k] = 0.5f * k;
+  Lane x;
+  for (int i = 0; i < W; ++i) x.set(i, 2.9f * i - 0.5f);
+  sim::LaneInt idx = sim::to_int(x);
+  for (int i = 0; i < W; ++i) EXPECT_EQ(idx[i], static_cast<int>(2.9f * i - 0.5f));
+  sim::LaneInt pos;
+  for (int i = 0; i < W; ++i) pos.set(i, (5 * i + 2) % (3 * W));
+  Lane g = sim::gather(table.data(), pos);
+  for (int i = 0; i < W; ++i) EXPECT_EQ(g[i], table[(5 * i + 2) % (3 * W)]);
+  Lane g2 = sim::gather(table.data(), sim::LaneInt(1), 3, 2);
+  EXPECT_EQ(g2[0], table[5]);
+  sim::LaneInt s = sim::select(m, pos, sim::LaneInt(-1));
+  for (int i = 0; i < W; ++i) EXPECT_EQ(s[i], m[i] ? pos[i] : -1);
+}
+
+TEST(Lane, DynamicsMatchScalarFloatBitForBit) {
+  for (const Model& m : models()) {
+    SCOPED_TRACE(m.name + " nbody " + std::to_string(m.nbody));
+    Envs e = random_envs(m, 11, 1.0, 3.0);
+    std::vector<Lane> q = pack(e.q), v = pack(e.v), x = pack(e.x);
+    sim::Workspace<Lane> wl(m);
+    sim::Workspace<float> wf(m);
+    const int nv = m.nv;
+
+    // forward kinematics: body poses and velocities
+    sim::forward_kinematics(m, wl.kin, q.data(), v.data());
+    std::vector<Lane> kl;
+    std::vector<std::vector<float>> kf(W);
+    for (int b = 0; b < m.nbody; ++b) {
+      for (int r = 0; r < 9; ++r) kl.push_back(wl.kin.X_world[b].R.m[r]);
+      for (const auto* c : {&wl.kin.X_world[b].p, &wl.kin.v[b].ang, &wl.kin.v[b].lin})
+        kl.insert(kl.end(), {c->x, c->y, c->z});
+    }
+    for (int i = 0; i < W; ++i) {
+      sim::forward_kinematics(m, wf.kin, e.q[i].data(), e.v[i].data());
+      for (int b = 0; b < m.nbody; ++b) {
+        for (int r = 0; r < 9; ++r) kf[i].push_back(wf.kin.X_world[b].R.m[r]);
+        for (const auto* c : {&wf.kin.X_world[b].p, &wf.kin.v[b].ang, &wf.kin.v[b].lin})
+          kf[i].insert(kf[i].end(), {c->x, c->y, c->z});
+      }
+    }
+    expect_lanes_equal(kl, kf, "fk");
+
+    // RNEA with x as qacc
+    std::vector<Lane> tl(nv);
+    std::vector<std::vector<float>> tf(W, std::vector<float>(nv));
+    sim::rnea(m, wl, q.data(), v.data(), x.data(), tl.data());
+    for (int i = 0; i < W; ++i) sim::rnea(m, wf, e.q[i].data(), e.v[i].data(), e.x[i].data(), tf[i].data());
+    expect_lanes_equal(tl, tf, "rnea");
+
+    // CRBA, then its LTDL factor, then a solve
+    std::vector<Lane> Ml(nv * nv);
+    std::vector<std::vector<float>> Mf(W, std::vector<float>(nv * nv));
+    sim::crba(m, wl, q.data(), Ml.data());
+    for (int i = 0; i < W; ++i) sim::crba(m, wf, e.q[i].data(), Mf[i].data());
+    expect_lanes_equal(Ml, Mf, "crba");
+    sim::ltdl_factor(m, wl, Ml.data());
+    for (int i = 0; i < W; ++i) sim::ltdl_factor(m, wf, Mf[i].data());
+    expect_lanes_equal(Ml, Mf, "ltdl_factor");
+    std::vector<Lane> bl = x;
+    std::vector<std::vector<float>> bf = e.x;
+    sim::ltdl_solve(m, wl, Ml.data(), bl.data());
+    for (int i = 0; i < W; ++i) sim::ltdl_solve(m, wf, Mf[i].data(), bf[i].data());
+    expect_lanes_equal(bl, bf, "ltdl_solve");
+
+    // ABA with x as tau
+    std::vector<Lane> al(nv);
+    std::vector<std::vector<float>> af(W, std::vector<float>(nv));
+    sim::aba(m, wl, q.data(), v.data(), x.data(), al.data());
+    for (int i = 0; i < W; ++i) sim::aba(m, wf, e.q[i].data(), e.v[i].data(), e.x[i].data(), af[i].data());
+    expect_lanes_equal(al, af, "aba");
+
+    // energy
+    sim::Energy<Lane> el = sim::energy(m, wl, q.data(), v.data());
+    std::vector<std::vector<float>> ef(W);
+    for (int i = 0; i < W; ++i) {
+      sim::Energy<float> f = sim::energy(m, wf, e.q[i].data(), e.v[i].data());
+      ef[i] = {f.kinetic, f.potential};
+    }
+    expect_lanes_equal({el.kinetic, el.potential}, ef, "energy");
+  }
+}
+
+// 1000 semi-implicit Euler steps (free flight under gravity and constant random torques; joints and
+// base spin, so the quaternion exponential's sin/cos and the renormalization run in every step)
+TEST(Lane, ThousandEulerStepsMatchScalarFloatBitForBit) {
+  for (const Model& m : models()) {
+    SCOPED_TRACE(m.name + " nbody " + std::to_string(m.nbody));
+    Envs e = random_envs(m, 5, 2.0, 1.0);
+    std::vector<Lane> q = pack(e.q), v = pack(e.v), tau = pack(e.x);
+    sim::Workspace<Lane> wl(m);
+    sim::Workspace<float> wf(m);
+    const float dt = 0.002f;
+    // step by step, so that a failure names the first step that differs
+    for (int s = 0; s < 1000; ++s) {
+      sim::semi_implicit_euler(m, q.data(), v.data(), wl, tau.data(), Lane(dt));
+      for (int i = 0; i < W; ++i) sim::semi_implicit_euler(m, e.q[i].data(), e.v[i].data(), wf, e.x[i].data(), dt);
+      SCOPED_TRACE("step " + std::to_string(s));
+      expect_lanes_equal(q, e.q, "q");
+      expect_lanes_equal(v, e.v, "v");
+      if (::testing::Test::HasFailure()) break;
+    }
+    // the run stayed finite (a NaN trajectory would compare equal too)
+    for (int i = 0; i < W; ++i)
+      for (float y : e.v[i]) ASSERT_TRUE(std::isfinite(y));
+  }
+}
