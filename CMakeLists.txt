@@ -25,7 +25,10 @@ add_compile_options(-ffp-contract=off -Wall -Wextra)
 # in the quaternion product: the scalar float path then differs from the lanes); turn it off
 add_compile_options(-fno-tree-slp-vectorize)
 if(HERD_SIMD STREQUAL "avx512")
-  add_compile_options(-mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma -mbmi2)
+  # -mprefer-vector-width=256: GCC 12.2's SLP vectorizer at 512 bits miscompiles constant arrays with
+  # a zero tail (double a[8] = {3,3,3,3,3,3,0,0} becomes eight 3s); explicit simd types stay 512-bit.
+  # tests/sim/compiler_test.cpp holds the reproducer.
+  add_compile_options(-mavx512f -mavx512dq -mavx512vl -mavx512bw -mavx2 -mfma -mbmi2 -mprefer-vector-width=256)
 elseif(HERD_SIMD STREQUAL "avx2")
   add_compile_options(-mavx2 -mfma -mbmi2)
 elseif(NOT HERD_SIMD STREQUAL "off")
