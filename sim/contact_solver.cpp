@@ -40,6 +40,8 @@
 // Inactive slots have zero rows; their impulses are held at 0 by masks.
 #include "sim/contact_solver.h"
 
+#include "sim/lane.h"
+
 namespace sim {
 
 template <class S>
@@ -251,5 +253,11 @@ template void solve_contacts<double>(const Model&, const ContactSolverParams&, c
                                      const Params<double>&, State<double>&, StepWorkspace<double>&);
 template void solve_contacts<float>(const Model&, const ContactSolverParams&, const float&, const Params<float>&,
                                     State<float>&, StepWorkspace<float>&);
+
+template void tangent_basis<Lane>(const Vec3<Lane>&, Vec3<Lane>&, Vec3<Lane>&);
+template void contact_jacobian<Lane>(const Model&, const Kinematics<Lane>&, const Contact<Lane>*, int, Vec3<Lane>*, Vec3<Lane>*, Lane*);
+template void delassus<Lane>(const Model&, const Workspace<Lane>&, const Lane*, int, const Lane*, Lane*, Lane*);
+template Lane pgs<Lane>(const Contact<Lane>*, int, const Lane*, const Lane*, const Lane*, const Lane&, int, Lane*);
+template void solve_contacts<Lane>(const Model&, const ContactSolverParams&, const Lane&, const Params<Lane>&, State<Lane>&, StepWorkspace<Lane>&);
 
 }  // namespace sim

@@ -24,6 +24,9 @@
 #include <cmath>
 #include <cstdint>
 #include <experimental/simd>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "sim/scalar.h"
 
@@ -170,7 +173,21 @@ inline LaneMask select(const LaneMask& m, const LaneMask& a, const LaneMask& b) 
 }
 inline bool select(bool m, bool a, bool b) { return m ? a : b; }
 
-inline Lane sqrt(const Lane& x) { return Lane(stdx::sqrt(x.v)); }
+// sqrt: vsqrtps (correctly rounded). With AVX-512 through the zero-masked intrinsic: GCC 12's
+// _mm512_sqrt_ps (behind stdx::sqrt) trips -Wuninitialized on its _mm512_undefined_ps pass-through
+inline Lane sqrt(const Lane& x) {
+#if defined(__AVX512F__)
+  static_assert(kLaneWidth == 16);
+  alignas(64) float buf[16];
+  x.v.copy_to(buf, stdx::vector_aligned);
+  _mm512_store_ps(buf, _mm512_maskz_sqrt_ps(__mmask16(0xFFFF), _mm512_load_ps(buf)));
+  Lane r;
+  r.v.copy_from(buf, stdx::vector_aligned);
+  return r;
+#else
+  return Lane(stdx::sqrt(x.v));
+#endif
+}
 inline Lane abs(const Lane& x) { return Lane(stdx::abs(x.v)); }
 inline Lane floor(const Lane& x) { return Lane(stdx::floor(x.v)); }
 inline LaneMask isnan(const Lane& x) { return LaneMask(x.v != x.v); }

@@ -1,5 +1,7 @@
 #include "sim/state.h"
 
+#include "sim/lane.h"
+
 namespace sim {
 
 template <class S>
@@ -38,5 +40,8 @@ template struct State<double>;
 template struct State<float>;
 template struct StepWorkspace<double>;
 template struct StepWorkspace<float>;
+
+template struct State<Lane>;
+template struct StepWorkspace<Lane>;
 
 }  // namespace sim

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sim/integrate.h"
+#include "sim/lane.h"
 
 namespace sim {
 
@@ -105,6 +106,7 @@ void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p
                                        StepWorkspace<S>&, Drive, const S*);
 HERD_STEP_INSTANTIATE(double)
 HERD_STEP_INSTANTIATE(float)
+HERD_STEP_INSTANTIATE(Lane)
 #undef HERD_STEP_INSTANTIATE
 
 }  // namespace sim

@@ -4,17 +4,21 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "robot/anymal_d.h"
 #include "robot/urdf.h"
+#include "sim/aosoa.h"
 #include "sim/dynamics.h"
 #include "sim/integrate.h"
 #include "sim/kinematics.h"
+#include "sim/step.h"
 #include "tests/sim/test_models.h"
 
 namespace {
@@ -224,4 +228,124 @@ TEST(Lane, ThousandEulerStepsMatchScalarFloatBitForBit) {
     for (int i = 0; i < W; ++i)
       for (float y : e.v[i]) ASSERT_TRUE(std::isfinite(y));
   }
+}
+
+namespace {
+
+// sphere slots against the horizontal plane z = ground (ground per lane): written once over S, so the
+// lanes and the scalar float path fill their slots by the same operations
+template <class S>
+void sphere_plane_contacts(const Model& m, const sim::ContactLayout& lay, double margin, const sim::Kinematics<S>& k,
+                           const S& ground, sim::Contact<S>* slots) {
+  for (size_t i = 0; i < lay.sphere_geoms.size(); ++i) {
+    const int g = lay.sphere_geoms[i];
+    const sim::Vec3<S> gp{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])};
+    const sim::Vec3<S> c = sim::transform_point(k.X_world[m.geom_body[g]], gp);
+    const S dist = c.z - ground - S(m.geom_size[g][0]);
+    slots[i].n = {S(0), S(0), S(1)};
+    slots[i].p = {c.x, c.y, ground};
+    slots[i].depth = S(0) - dist;
+    slots[i].body = m.geom_body[g];
+    slots[i].geom = g;
+    slots[i].active = dist < S(margin);
+  }
+}
+
+// one step of the full pipeline with the plane contacts in the slots
+template <class S>
+void plane_step(const Model& m, const sim::SimParams& sp, const sim::ContactLayout& lay, const sim::Params<S>& p,
+                const S& ground, sim::State<S>& s, sim::StepWorkspace<S>& ws, const S* target) {
+  sim::stage_kinematics(m, sp, p, s, ws);
+  sphere_plane_contacts(m, lay, sp.contact.margin, ws.dyn.kin, ground, ws.contacts.data());
+  sim::step_given_contacts(m, sp, p, s, ws, sim::Drive::JointTarget, target);
+}
+
+}  // namespace
+
+// the step (DC motor, added base mass, CRBA/LTDL, RNEA, PGS contact solve with masks for contact on/off
+// and the friction cone, integration) on ANYmal D dropped onto the ground: per-lane Params (mu, added
+// mass, kp, kd), per-lane ground height, initial state and joint targets; 1000 steps (5 s), every step
+// of every lane equal to the scalar float path bit for bit
+TEST(Lane, ThousandContactStepsMatchScalarFloatBitForBit) {
+  const Model m = robot::load_urdf(robot::anymal_d_urdf_path());
+  sim::SimParams sp;
+  sp.contact.body_slots = 0;  // the feet's sphere slots only (body slots come from FCL detection)
+  const sim::ContactLayout lay(m, sp.contact);
+  ASSERT_EQ(lay.nslot, 4);
+  const std::vector<double> qdef = robot::anymal_d_default_joint_angles(m);
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+
+  std::vector<sim::Params<float>> pf(W);
+  std::vector<sim::State<float>> sf(W, sim::State<float>(m, lay));
+  std::vector<float> ground(W);
+  std::vector<std::vector<float>> target(W, std::vector<float>(m.njnt));
+  for (int i = 0; i < W; ++i) {
+    pf[i].mu = float(0.6 + 0.4 * u(rng));
+    pf[i].added_base_mass = float(5.0 * u(rng));
+    pf[i].kp = float(80.0 + 20.0 * u(rng));
+    pf[i].kd = float(2.0 + 0.5 * u(rng));
+    ground[i] = float(0.05 * u(rng));
+    sf[i].q[0] = float(0.2 * u(rng)), sf[i].q[1] = float(0.2 * u(rng));
+    sf[i].q[2] = ground[i] + float(0.58 + 0.05 * u(rng));
+    sf[i].q[3] = 1.0f, sf[i].q[4] = float(0.03 * u(rng)), sf[i].q[5] = float(0.03 * u(rng));
+    for (int j = 0; j < m.njnt; ++j) {
+      sf[i].q[7 + j] = float(qdef[j] + 0.1 * u(rng));
+      target[i][j] = float(qdef[j] + 0.3 * u(rng));
+    }
+    for (int k = 0; k < m.nv; ++k) sf[i].v[k] = float(0.3 * u(rng));
+  }
+  // the same envs in one block
+  sim::Params<Lane> pl;
+  sim::State<Lane> sl(m, lay);
+  Lane gl;
+  std::vector<Lane> tl(m.njnt);
+  for (int i = 0; i < W; ++i) {
+    sim::set_lane(pl, i, pf[i]);
+    sim::set_lane(sl, i, sf[i]);
+    gl.set(i, ground[i]);
+    for (int j = 0; j < m.njnt; ++j) tl[j].set(i, target[i][j]);
+  }
+  sim::StepWorkspace<Lane> wl(m, lay);
+  sim::StepWorkspace<float> wf(m, lay);
+  int active_steps = 0;   // foot-steps in contact
+  float max_depth = 0.0f;  // deepest foot penetration of the scalar path
+  for (int step = 0; step < 1000; ++step) {
+    plane_step(m, sp, lay, pl, gl, sl, wl, tl.data());
+    std::vector<std::vector<float>> q(W), v(W), imp(W), force(W);
+    for (int i = 0; i < W; ++i) {
+      plane_step(m, sp, lay, pf[i], ground[i], sf[i], wf, target[i].data());
+      q[i] = sf[i].q, v[i] = sf[i].v, imp[i] = sf[i].impulse;
+      for (int k = 0; k < lay.nslot; ++k) {
+        force[i].push_back(wf.normal_force[k]);
+        if (wf.contacts[k].active) ++active_steps;
+        max_depth = std::max(max_depth, float(wf.contacts[k].depth));
+      }
+    }
+    SCOPED_TRACE("step " + std::to_string(step));
+    expect_lanes_equal(sl.q, q, "q");
+    expect_lanes_equal(sl.v, v, "v");
+    expect_lanes_equal(sl.impulse, imp, "impulse");
+    expect_lanes_equal(wl.normal_force, force, "normal_force");
+    if (::testing::Test::HasFailure()) break;
+  }
+  // the feet landed: contacts were on most of the time (so the masks for contact on/off and the
+  // friction cone ran in both states). With foot slots only, a robot whose legs fold may put its
+  // base through the ground; the deepest foot penetration is recorded, not checked (physics is the
+  // solver's tests' business, this test checks lanes against the scalar path)
+  EXPECT_GT(active_steps, 1000 * W * 2);
+  RecordProperty("max_foot_depth_m", std::to_string(max_depth));
+  // the AoSoA helpers move an env out of its lane unchanged
+  for (int i = 0; i < W; ++i) {
+    sim::State<float> out(m, lay);
+    sim::Params<float> po;
+    sim::get_lane(sl, i, out);
+    sim::get_lane(pl, i, po);
+    EXPECT_EQ(std::memcmp(out.q.data(), sf[i].q.data(), m.nq * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(out.impulse.data(), sf[i].impulse.data(), out.impulse.size() * sizeof(float)), 0);
+    EXPECT_TRUE(same_bits(po.kp, pf[i].kp) && same_bits(po.mu, pf[i].mu));
+  }
+  EXPECT_EQ(sim::block_count(1000), (1000 + W - 1) / W);
+  for (int i = 0; i < W; ++i)
+    for (float x : sf[i].v) ASSERT_TRUE(std::isfinite(x));
 }
