@@ -263,7 +263,7 @@ template void solve_contacts<float>(const Model&, const ContactSolverParams&, co
 
 template void tangent_basis<Lane>(const Vec3<Lane>&, Vec3<Lane>&, Vec3<Lane>&);
 template void contact_jacobian<Lane>(const Model&, const Kinematics<Lane>&, const Contact<Lane>*, int, Vec3<Lane>*, Vec3<Lane>*, Lane*);
-template void delassus<Lane>(const Model&, const Workspace<Lane>&, const Lane*, int, const Lane*, Lane*, Lane*);
+template void delassus<Lane>(const Model&, const Workspace<Lane>&, const Lane*, const Contact<Lane>*, int, const Lane*, Lane*, Lane*);
 template Lane pgs<Lane>(const Contact<Lane>*, int, const Lane*, const Lane*, const Lane*, const Lane&, int, Lane*);
 template void solve_contacts<Lane>(const Model&, const ContactSolverParams&, const Lane&, const Params<Lane>&, State<Lane>&, StepWorkspace<Lane>&);
 

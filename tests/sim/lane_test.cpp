@@ -349,3 +349,46 @@ TEST(Lane, ThousandContactStepsMatchScalarFloatBitForBit) {
   for (int i = 0; i < W; ++i)
     for (float x : sf[i].v) ASSERT_TRUE(std::isfinite(x));
 }
+
+namespace {
+
+// the quaternion product as compiled (the vectorizer may pair its lanes)
+__attribute__((noinline)) sim::Quat<float> quat_mul(const sim::Quat<float>& a, const sim::Quat<float>& b) {
+  return a * b;
+}
+
+// the same product with every rounding forced by volatile temporaries (one IEEE op at a time)
+sim::Quat<float> quat_mul_sequenced(const sim::Quat<float>& a, const sim::Quat<float>& b) {
+  auto mul = [](float x, float y) {
+    volatile float r = x * y;
+    return float(r);
+  };
+  auto add = [](float x, float y) {
+    volatile float r = x + y;
+    return float(r);
+  };
+  auto sub = [](float x, float y) {
+    volatile float r = x - y;
+    return float(r);
+  };
+  return {sub(sub(sub(mul(a.w, b.w), mul(a.x, b.x)), mul(a.y, b.y)), mul(a.z, b.z)),
+          sub(add(add(mul(a.w, b.x), mul(a.x, b.w)), mul(a.y, b.z)), mul(a.z, b.y)),
+          add(add(sub(mul(a.w, b.y), mul(a.x, b.z)), mul(a.y, b.w)), mul(a.z, b.x)),
+          add(sub(add(mul(a.w, b.z), mul(a.x, b.y)), mul(a.y, b.x)), mul(a.z, b.w))};
+}
+
+}  // namespace
+
+// the scalar float path rounds every operation as written: GCC 12's SLP vectorizer fused this product
+// into vfmaddsub despite -ffp-contract=off until the build turned it off (-fno-tree-slp-vectorize)
+TEST(Lane, ScalarFloatQuaternionProductIsNotFused) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  int bad = 0;
+  for (int k = 0; k < 10000; ++k) {
+    sim::Quat<float> a{u(rng), u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng), u(rng)};
+    sim::Quat<float> x = quat_mul(a, b), y = quat_mul_sequenced(a, b);
+    bad += !same_bits(x.w, y.w) + !same_bits(x.x, y.x) + !same_bits(x.y, y.y) + !same_bits(x.z, y.z);
+  }
+  EXPECT_EQ(bad, 0);
+}
