@@ -21,6 +21,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 # no FMA contraction: the scalar float path and the lanes must agree bit for bit
 add_compile_options(-ffp-contract=off -Wall -Wextra)
+# GCC 12's basic-block SLP vectorizer fuses a*b +- c into vfmaddsub despite -ffp-contract=off (seen
+# in the quaternion product: the scalar float path then differs from the lanes); turn it off
+add_compile_options(-fno-tree-slp-vectorize)
 if(HERD_SIMD STREQUAL "avx512")
   # -mprefer-vector-width=256: GCC 12.2's SLP vectorizer at 512 bits miscompiles constant arrays with
   # a zero tail (double a[8] = {3,3,3,3,3,3,0,0} becomes eight 3s); explicit simd types stay 512-bit.

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "sim/lane.h"
+
 namespace sim {
 
 template <class S>
@@ -47,5 +49,8 @@ template struct State<double>;
 template struct State<float>;
 template struct StepWorkspace<double>;
 template struct StepWorkspace<float>;
+
+template struct State<Lane>;
+template struct StepWorkspace<Lane>;
 
 }  // namespace sim
