@@ -82,6 +82,24 @@ void stage_integrate(const Model& m, const SimParams& sp, State<S>& s) {
 }
 
 template <class S>
+void stage_contacts(const Model& m, const SimParams& sp, const ContactLayout& lay, const Heightfield& hf,
+                    StepWorkspace<S>& ws, CollisionWorkspace& cws) {
+  detect_contacts(m, lay, sp.contact, cws, ws.dyn.kin, hf, ws.contacts.data());
+}
+
+template <class S>
+void step(const Model& m, const SimParams& sp, const ContactLayout& lay, const Heightfield& hf, const Params<S>& p,
+          State<S>& s, StepWorkspace<S>& ws, CollisionWorkspace& cws, Drive drive, const S* u) {
+  stage_actuation(m, sp, p, s, ws, drive, u);
+  stage_kinematics(m, sp, p, s, ws);
+  stage_contacts(m, sp, lay, hf, ws, cws);
+  stage_mass(m, s, ws);
+  stage_bias(m, sp, s, ws);
+  solve_contacts(m, sp.solver, S(sp.dt), p, s, ws);
+  stage_integrate(m, sp, s);
+}
+
+template <class S>
 void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p, State<S>& s,
                          StepWorkspace<S>& ws, Drive drive, const S* u) {
   stage_actuation(m, sp, p, s, ws, drive, u);
@@ -101,6 +119,10 @@ void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p
   template void stage_mass<S>(const Model&, const State<S>&, StepWorkspace<S>&);                           \
   template void stage_bias<S>(const Model&, const SimParams&, const State<S>&, StepWorkspace<S>&);         \
   template void stage_integrate<S>(const Model&, const SimParams&, State<S>&);                             \
+  template void stage_contacts<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,    \
+                                  StepWorkspace<S>&, CollisionWorkspace&);                                 \
+  template void step<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,             \
+                        const Params<S>&, State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S*); \
   template void step_given_contacts<S>(const Model&, const SimParams&, const Params<S>&, State<S>&,        \
                                        StepWorkspace<S>&, Drive, const S*);
 HERD_STEP_INSTANTIATE(double)

@@ -12,8 +12,10 @@
 // env) without branches on S values; no heap allocation inside a step (StepWorkspace is sized once).
 #pragma once
 #include "sim/actuator.h"
+#include "sim/collision.h"
 #include "sim/contact.h"
 #include "sim/contact_solver.h"
+#include "sim/heightfield.h"
 #include "sim/model.h"
 #include "sim/state.h"
 
@@ -51,6 +53,11 @@ template <class S>
 void stage_kinematics(const Model& m, const SimParams& sp, const Params<S>& p, const State<S>& s,
                       StepWorkspace<S>& ws);
 
+// detection (sim/collision.h): ws.contacts from the poses in ws.dyn.kin against the terrain
+template <class S>
+void stage_contacts(const Model& m, const SimParams& sp, const ContactLayout& lay, const Heightfield& hf,
+                    StepWorkspace<S>& ws, CollisionWorkspace& cws);
+
 // M (ws.M) by CRBA, then its LTDL factor in place
 template <class S>
 void stage_mass(const Model& m, const State<S>& s, StepWorkspace<S>& ws);
@@ -67,13 +74,16 @@ void stage_integrate(const Model& m, const SimParams& sp, State<S>& s);
 
 // ---- the step ----
 
-// one step with the contacts already in ws.contacts: every stage but detection. The caller runs
+// one physics step: every stage above in order. lay and cws are built from (m, sp.contact) (and
+// the field's resolution for cws); u has njnt entries (see Drive). Herd's code allocates nothing in
+// the step; FCL's EPA allocates inside detection when a box or cylinder penetrates the terrain.
+template <class S>
+void step(const Model& m, const SimParams& sp, const ContactLayout& lay, const Heightfield& hf, const Params<S>& p,
+          State<S>& s, StepWorkspace<S>& ws, CollisionWorkspace& cws, Drive drive, const S* u);
+
+// the step with the contacts already in ws.contacts: every stage but detection. The caller runs
 // stage_kinematics (or its own forward kinematics) on s.q, fills ws.contacts for that q (e.g. a test's
-// own plane contacts), then calls this. The full step with terrain detection joins this header when
-// sim/collision.h lands, as
-//   step(const Model&, const SimParams&, const ContactLayout&, const Heightfield&, const Params<S>&,
-//        State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S* u)
-// (the same stages with detect_contacts between kinematics and mass).
+// own plane contacts), then calls this.
 template <class S>
 void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p, State<S>& s,
                          StepWorkspace<S>& ws, Drive drive, const S* u);

@@ -1,20 +1,25 @@
 // Physics checks of the whole step: ANYmal D standing and dropped on flat ground under the DC motor,
 // a box on an incline (Coulomb's threshold and the sliding acceleration), float vs double, a robot on
-// its back. Contacts come from tests/sim/plane_contacts.h (exact plane detection).
+// its back. Contacts come from terrain detection (sim::step with sim/collision.h on a heightfield)
+// or, to check the solver apart from detection, from tests/sim/plane_contacts.h (an exact plane).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <random>
 #include <string>
 
 #include "robot/anymal_d.h"
 #include "robot/urdf.h"
 #include "sim/step.h"
+#include "terrain/generators.h"
 #include "tests/sim/plane_contacts.h"
 
 namespace {
 
-// one env on one plane: detection by plane_contacts, then the step's other stages
+// one env on a heightfield (sim::step with detection) or, without one, on a plane (plane_contacts,
+// then the step's other stages)
 template <class S>
 struct World {
   const sim::Model& m;
@@ -24,9 +29,17 @@ struct World {
   sim::State<S> s;
   sim::StepWorkspace<S> ws;
   sim::test::Plane plane;
-  World(const sim::Model& model, const sim::SimParams& params = {})
-      : m(model), sp(params), lay(model, params.contact), s(model, lay), ws(model, lay) {}
+  const sim::Heightfield* hf = nullptr;
+  std::unique_ptr<sim::CollisionWorkspace> cws;
+  World(const sim::Model& model, const sim::Heightfield* field = nullptr, const sim::SimParams& params = {})
+      : m(model), sp(params), lay(model, params.contact), s(model, lay), ws(model, lay), hf(field) {
+    if (hf) cws = std::make_unique<sim::CollisionWorkspace>(m, lay, sp.contact, hf->res());
+  }
   void step(sim::Drive drive, const S* u) {
+    if (hf) {
+      sim::step(m, sp, lay, *hf, p, s, ws, *cws, drive, u);
+      return;
+    }
     sim::stage_kinematics(m, sp, p, s, ws);
     sim::test::plane_contacts(m, lay, sp.contact.margin, ws.dyn.kin, plane, ws.contacts.data());
     sim::step_given_contacts(m, sp, p, s, ws, drive, u);
@@ -43,7 +56,28 @@ struct World {
     for (int k = 0; k < lay.nslot; ++k) f += double(ws.normal_force[k]);
     return f;
   }
+  // the vertical component of all contact forces (on sloped ground normals tilt)
+  double vertical_force_sum() const {
+    double f = 0.0;
+    for (int k = 0; k < lay.nslot; ++k) f += double(ws.slot_force[k].z);
+    return f;
+  }
 };
+
+// a flat field z = 0 and a plane field z = x tan(theta) (exactly planar triangles), 8 m x 8 m
+sim::Heightfield flat_field() {
+  terrain::GeneratorParams gp;
+  gp.half_size = 4.0;
+  return terrain::flat_field(gp);
+}
+sim::Heightfield incline_field(double theta) {
+  const int n = 81;
+  const double res = 0.1, o = -4.0;
+  std::vector<float> h(n * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) h[j * n + i] = float((o + i * res) * std::tan(theta));
+  return sim::Heightfield(n, n, res, o, o, h);
+}
 
 // base height at which the default pose's feet touch z = 0
 double standing_height(const sim::Model& m) {
@@ -89,9 +123,10 @@ sim::Model box_model(double mass, double sx, double sy, double sz) {
 struct Slide {
   double distance, v_half, v_end, t_half, t_end;
 };
-Slide slide(double theta, double mu, double seconds) {
+Slide slide(double theta, double mu, double seconds, bool on_field) {
   static const sim::Model m = box_model(2.0, 0.3, 0.2, 0.1);
-  World<double> w(m);
+  const sim::Heightfield hf = incline_field(theta);
+  World<double> w(m, on_field ? &hf : nullptr);
   w.plane = sim::test::incline(theta);
   w.p.mu = mu;
   // bottom face on the plane, box axes aligned with it (rotation about y by -theta)
@@ -117,8 +152,9 @@ Slide slide(double theta, double mu, double seconds) {
 TEST(Physics, AnymalStandsOnFlatGround) {
   const sim::Model m = robot::load_anymal_d();
   const std::vector<double> target = robot::anymal_d_default_joint_angles(m);
+  const sim::Heightfield hf = flat_field();
   for (double added : {0.0, 5.0}) {
-    World<double> w(m);
+    World<double> w(m, &hf);
     w.p.kp = robot::anymal_d_kp, w.p.kd = robot::anymal_d_kd;
     w.p.added_base_mass = added;
     default_pose(m, w.s, standing_height(m));
@@ -149,7 +185,8 @@ TEST(Physics, AnymalStandsOnFlatGround) {
 TEST(Physics, AnymalDropNeverSinks) {
   const sim::Model m = robot::load_anymal_d();
   const std::vector<double> target = robot::anymal_d_default_joint_angles(m);
-  World<double> w(m);
+  const sim::Heightfield hf = flat_field();
+  World<double> w(m, &hf);
   default_pose(m, w.s, standing_height(m) + 0.3);
   double deepest = 0.0;
   bool landed = false;
@@ -171,8 +208,9 @@ TEST(Physics, FloatAgreesWithDouble) {
   const sim::Model m = robot::load_anymal_d();
   const std::vector<double> target = robot::anymal_d_default_joint_angles(m);
   const std::vector<float> target_f(target.begin(), target.end());
-  World<double> wd(m);
-  World<float> wf(m);
+  const sim::Heightfield hf = flat_field();
+  World<double> wd(m, &hf);
+  World<float> wf(m, &hf);
   default_pose(m, wd.s, standing_height(m) + 0.02);
   default_pose(m, wf.s, standing_height(m) + 0.02);
   double max_dz = 0.0, max_dq = 0.0;
@@ -192,7 +230,8 @@ TEST(Physics, FloatAgreesWithDouble) {
 TEST(Physics, RobotOnItsBackStaysFinite) {
   const sim::Model m = robot::load_anymal_d();
   const std::vector<double> target = robot::anymal_d_default_joint_angles(m);
-  World<double> w(m);
+  const sim::Heightfield hf = flat_field();
+  World<double> w(m, &hf);
   default_pose(m, w.s, 0.6);
   w.s.q[3] = 0.0, w.s.q[4] = 1.0;  // 180 degrees about x, dropped from 0.6 m
   for (int k = 0; k < 400; ++k) {
@@ -212,29 +251,58 @@ TEST(Physics, RobotOnItsBackStaysFinite) {
 // sliding, it accelerates at g (sin t - mu cos t) within 2%
 TEST(Physics, BoxOnInclineThresholdAndSlide) {
   const double mu = 0.5, deg = M_PI / 180.0, crit = std::atan(mu);
-  // sticks 1 degree below, slides 1 degree above
-  EXPECT_LT(std::abs(slide(crit - deg, mu, 1.0).distance), 1e-4);
-  EXPECT_GT(slide(crit + deg, mu, 1.0).distance, 0.01);
-  // the threshold by bisection on "moved more than 1 mm in 1 s"
-  double lo = crit - 3 * deg, hi = crit + 3 * deg;
-  for (int i = 0; i < 8; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (slide(mid, mu, 1.0).distance > 1e-3 ? hi : lo) = mid;
+  // on the exact plane (the solver alone) and on a sloped heightfield (with detection)
+  for (bool field : {false, true}) {
+    const char* what = field ? "heightfield" : "plane";
+    // sticks 1 degree below (on the field, detection's contact points leave a creep of ~0.2 mm/s),
+    // slides 1 degree above
+    EXPECT_LT(std::abs(slide(crit - deg, mu, 1.0, field).distance), field ? 1e-3 : 1e-4) << what;
+    EXPECT_GT(slide(crit + deg, mu, 1.0, field).distance, 0.01) << what;
+    // the threshold by bisection on "moved more than 1 mm in 1 s"
+    double lo = crit - 3 * deg, hi = crit + 3 * deg;
+    for (int i = 0; i < 8; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (slide(mid, mu, 1.0, field).distance > 1e-3 ? hi : lo) = mid;
+    }
+    const double measured = 0.5 * (lo + hi);
+    EXPECT_NEAR(measured / deg, crit / deg, 1.0) << what;
+    // the sliding acceleration from the velocity between half time and the end
+    double worst = 0.0;
+    for (double t_deg : {35.0, 45.0}) {
+      const double t = t_deg * deg;
+      const Slide r = slide(t, mu, 1.0, field);
+      const double a = (r.v_end - r.v_half) / (r.t_end - r.t_half);
+      const double expect = 9.81 * (std::sin(t) - mu * std::cos(t));
+      EXPECT_NEAR(a / expect, 1.0, 0.02) << what << " " << t_deg;
+      worst = std::max(worst, std::abs(a / expect - 1.0));
+    }
+    std::printf("[ measure ] incline (%s) mu %.2f: threshold %.3f deg (atan(mu) %.3f), slide accel error %.3f%%\n",
+                what, mu, measured / deg, crit / deg, 100 * worst);
   }
-  const double measured = 0.5 * (lo + hi);
-  EXPECT_NEAR(measured / deg, crit / deg, 1.0);
-  // the sliding acceleration from the velocity between half time and the end
-  double worst = 0.0;
-  for (double t_deg : {35.0, 45.0}) {
-    const double t = t_deg * deg;
-    const Slide r = slide(t, mu, 1.0);
-    const double a = (r.v_end - r.v_half) / (r.t_end - r.t_half);
-    const double expect = 9.81 * (std::sin(t) - mu * std::cos(t));
-    EXPECT_NEAR(a / expect, 1.0, 0.02) << t_deg;
-    worst = std::max(worst, std::abs(a / expect - 1.0));
+}
+
+// standing on rough ground (random uniform heights up to 0.10 m, SPEC §3 level 3): the feet carry
+// m g within 1% once settled, none sinks 1 cm
+TEST(Physics, AnymalStandsOnRoughGround) {
+  const sim::Model m = robot::load_anymal_d();
+  const std::vector<double> target = robot::anymal_d_default_joint_angles(m);
+  terrain::GeneratorParams gp;
+  gp.half_size = 4.0;
+  std::mt19937_64 rng(3);
+  const sim::Heightfield hf = terrain::random_uniform_field(gp, 0.10, rng);
+  World<double> w(m, &hf);
+  default_pose(m, w.s, standing_height(m) + 0.12);
+  double deepest = 0.0;
+  for (int k = 0; k < 800; ++k) {
+    w.step(sim::Drive::JointTarget, target.data());
+    deepest = std::max(deepest, w.max_foot_depth());
   }
-  std::printf("[ measure ] incline mu %.2f: threshold %.3f deg (atan(mu) %.3f), slide accel error %.3f%%\n", mu,
-              measured / deg, crit / deg, 100 * worst);
+  const double mg = m.total_mass() * 9.81;
+  EXPECT_NEAR(w.vertical_force_sum() / mg, 1.0, 0.01);
+  EXPECT_LT(deepest, 0.01);
+  EXPECT_LT(std::abs(w.s.v[2]), 1e-2);
+  std::printf("[ measure ] rough 0.10 m: sum Fz / m g = %.4f, deepest foot %.5f m\n", w.vertical_force_sum() / mg,
+              deepest);
 }
 
 // a box thrown sideways on flat ground, yawed 30 degrees against its velocity: friction decelerates
