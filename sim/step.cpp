@@ -128,7 +128,16 @@ void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p
                                        StepWorkspace<S>&, Drive, const S*);
 HERD_STEP_INSTANTIATE(double)
 HERD_STEP_INSTANTIATE(float)
-HERD_STEP_INSTANTIATE(Lane)
 #undef HERD_STEP_INSTANTIATE
+// lanes: every stage but detection (detect_contacts has no Lane instantiation yet)
+template void stage_actuation<Lane>(const Model&, const SimParams&, const Params<Lane>&, const State<Lane>&,
+                                    StepWorkspace<Lane>&, Drive, const Lane*);
+template void stage_kinematics<Lane>(const Model&, const SimParams&, const Params<Lane>&, const State<Lane>&,
+                                     StepWorkspace<Lane>&);
+template void stage_mass<Lane>(const Model&, const State<Lane>&, StepWorkspace<Lane>&);
+template void stage_bias<Lane>(const Model&, const SimParams&, const State<Lane>&, StepWorkspace<Lane>&);
+template void stage_integrate<Lane>(const Model&, const SimParams&, State<Lane>&);
+template void step_given_contacts<Lane>(const Model&, const SimParams&, const Params<Lane>&, State<Lane>&,
+                                        StepWorkspace<Lane>&, Drive, const Lane*);
 
 }  // namespace sim
