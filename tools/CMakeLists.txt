@@ -27,3 +27,6 @@ foreach(src ${HERD_BENCH_SOURCES})
   target_include_directories(herd_bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(herd_bench_${stem} PRIVATE herd_tools_support benchmark::benchmark)
 endforeach()
+
+# tools/support/config.cpp finds the named task configs (rl/tasks/*.yaml) under the source tree
+target_compile_definitions(herd_tools_support PRIVATE HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,314 @@
+// The batched locomotion task: per-env resets, the policy step, observations, the saved state.
+#include "rl/locomotion.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "robot/anymal_d.h"
+#include "rl/locomotion_physics.h"
+#include "terrain/height_scan.h"
+
+namespace rl {
+
+// ---- the batched task ----
+
+namespace {
+
+// splitmix64 (Steele et al. 2014): 8 bytes of state per env
+struct EnvRng {
+  uint64_t s = 0;
+  uint64_t next() {
+    uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+};
+
+// per-env bookkeeping besides the physics state (plain data: saved byte for byte)
+struct EnvBook {
+  int task = 0;
+  int length = 0;      // policy steps of the current episode
+  int push_next = 0;   // episode step of the next push
+  double command[3] = {0, 0, 0};
+  double last_action[12] = {};
+  double last_joint_vel[12] = {};
+  double sums[kNumRewardTerms] = {};
+  double air[4] = {};
+  bool contact[4] = {};
+  EnvRng rng;
+};
+
+}  // namespace
+
+struct LocomotionImpl {
+  LocomotionConfig cfg;
+  const terrain::TerrainSet* terrain;
+  TaskSource* source;
+  int n, nobs, nthreads;
+  uint64_t seed;
+  Physics phys;
+  terrain::HeightScan scan;
+  std::vector<double> q_default;
+  std::vector<EnvBook> book;
+  std::vector<float> obs, rew;
+  std::vector<uint8_t> done, timeout, term;
+  std::vector<StepTrace> traces;
+  std::vector<EpisodeRecord> finished;
+
+  LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
+                 uint64_t sd, TaskSource& src, int threads)
+      : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), nthreads(std::max(1, threads)),
+        seed(sd), phys(m, c, num_envs, threads), q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs),
+        obs(size_t(nobs) * num_envs), rew(num_envs), done(num_envs), timeout(num_envs), term(num_envs),
+        traces(num_envs) {
+    if (t.keys().empty()) throw std::invalid_argument("rl::Locomotion: the terrain set has no field");
+    phys.prepare(t.field(t.keys()[0]).res());
+    for (int e = 0; e < n; ++e) {
+      book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
+      // start-up randomization: friction, added base mass
+      const Randomization& r = cfg.randomization;
+      phys.params(e).mu = float(book[e].rng.uniform(r.friction_lo, r.friction_hi));
+      phys.params(e).added_base_mass = float(book[e].rng.uniform(r.added_mass_lo, r.added_mass_hi));
+    }
+  }
+
+  double dt() const { return cfg.physics_dt * cfg.decimation; }
+  int max_len() const { return int(std::lround(cfg.episode_length_s / dt())); }
+
+  template <class F>
+  void parallel(F&& f) {
+    if (nthreads == 1 || n < 2 * nthreads) {
+      f(0, 0, n);
+      return;
+    }
+    std::vector<std::thread> pool;
+    for (int t = 0; t < nthreads; ++t)
+      pool.emplace_back([&, t] { f(t, int(int64_t(n) * t / nthreads), int(int64_t(n) * (t + 1) / nthreads)); });
+    for (auto& th : pool) th.join();
+  }
+
+  // a new episode of env e on its (already chosen) task
+  void reset_env(int e) {
+    EnvBook& b = book[e];
+    const TaskInfo info = source->task_info(b.task);
+    for (int a = 0; a < 3; ++a) {
+      const double mag = b.rng.uniform(info.command[a].lo, info.command[a].hi);
+      const bool flip = info.command[a].random_sign && b.rng.uniform() < 0.5;
+      b.command[a] = flip ? -mag : mag;
+    }
+    b.length = 0;
+    const Randomization& r = cfg.randomization;
+    b.push_next = int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
+    std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
+    std::fill(std::begin(b.last_joint_vel), std::end(b.last_joint_vel), 0.0);
+    std::fill(std::begin(b.sums), std::end(b.sums), 0.0);
+    std::fill(std::begin(b.air), std::end(b.air), 0.0);
+    std::fill(std::begin(b.contact), std::end(b.contact), false);
+    // spawn: uniform in the terrain's spawn square, base at spawn height above the surface
+    const double half = terrain->spawn_half_extent(info.terrain);
+    const double x = b.rng.uniform(-half, half), y = b.rng.uniform(-half, half);
+    const sim::Heightfield& hf = terrain->field(info.terrain);
+    const double z = hf.height(x, y) + robot::anymal_d_spawn_height;
+    const double yaw = cfg.random_yaw ? b.rng.uniform(-M_PI, M_PI) : 0.0;
+    phys.reset(e, x, y, z, yaw, q_default.data(), &hf);
+  }
+
+  void observe(int e) {
+    EnvBook& b = book[e];
+    const double* q = phys.q(e);
+    const double* v = phys.v(e);
+    ObsInput in;
+    in.lin_vel_b = rotate_to_base(q + 3, {v[0], v[1], v[2]});
+    in.ang_vel_b = {v[3], v[4], v[5]};
+    in.gravity_b = rotate_to_base(q + 3, {0.0, 0.0, -1.0});
+    in.command = {b.command[0], b.command[1], b.command[2]};
+    for (int j = 0; j < 12; ++j) {
+      in.joint_pos_rel[j] = q[7 + j] - q_default[j];
+      in.joint_vel[j] = v[6 + j];
+      in.last_action[j] = b.last_action[j];
+    }
+    float hs[275];
+    if (cfg.height_scan) {
+      const double yaw = terrain::yaw_of_quat(q[3], q[4], q[5], q[6]);
+      scan.scan(*phys.field(e), q[0], q[1], q[2], yaw, hs);
+      in.height = hs;
+    }
+    float* o = obs.data() + size_t(e) * nobs;
+    write_observation(cfg, in, o);
+    add_observation_noise(cfg, o, [&] { return b.rng.uniform(); });
+  }
+
+  // one policy step of env e (thread t): physics, pushes, rewards, flags
+  void step_env(int t, int e, const float* a) {
+    EnvBook& b = book[e];
+    double target[12];
+    for (int j = 0; j < 12; ++j) target[j] = q_default[j] + cfg.action_scale * double(a[j]);
+    bool base_contact = false;
+    int collisions = 0;
+    double air_sum = 0;
+    FeetAirTime feet;
+    for (int f = 0; f < 4; ++f) feet.air[f] = b.air[f], feet.contact[f] = b.contact[f];
+    for (int d = 0; d < cfg.decimation; ++d) {
+      const ContactSummary cs = phys.substep(t, e, target);
+      base_contact = base_contact || cs.base_force > cfg.base_contact_threshold;
+      air_sum += feet.update(cs.foot_contact, cfg.physics_dt, cfg.air_time_target);
+      collisions = std::max(collisions, cs.collisions);  // bodies in contact, max over the substeps
+    }
+    for (int f = 0; f < 4; ++f) b.air[f] = feet.air[f], b.contact[f] = feet.contact[f];
+    b.length += 1;
+    // pushes: add +- push_vel to the world x-y base velocity
+    if (cfg.randomization.push && b.length >= b.push_next) {
+      const Randomization& r = cfg.randomization;
+      phys.add_base_velocity(e, b.rng.uniform(-r.push_vel, r.push_vel), b.rng.uniform(-r.push_vel, r.push_vel));
+      b.push_next = b.length + int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
+    }
+    const double* q = phys.q(e);
+    const double* v = phys.v(e);
+    RewardInput in;
+    in.command = {b.command[0], b.command[1], b.command[2]};
+    in.lin_vel_b = rotate_to_base(q + 3, {v[0], v[1], v[2]});
+    in.ang_vel_b = {v[3], v[4], v[5]};
+    const double* tau = phys.joint_torque(e);
+    for (int j = 0; j < 12; ++j) {
+      in.joint_vel[j] = v[6 + j];
+      in.joint_acc[j] = (v[6 + j] - b.last_joint_vel[j]) / dt();
+      in.joint_torque[j] = tau[j];
+      in.action[j] = a[j];
+      in.last_action[j] = b.last_action[j];
+    }
+    in.collisions = collisions;
+    in.air_time_sum = air_sum;
+    std::array<double, kNumRewardTerms> r;
+    reward_terms(cfg, in, dt(), r);
+    double total = 0;
+    for (int k = 0; k < kNumRewardTerms; ++k) total += r[k], b.sums[k] += r[k];
+    for (int j = 0; j < 12; ++j) b.last_action[j] = a[j], b.last_joint_vel[j] = v[6 + j];
+    // a state that is not finite ends the episode as a fall (reported through the trace)
+    const bool finite = std::isfinite(total) && std::isfinite(q[2]);
+    const bool terminated = base_contact || !finite;
+    rew[e] = float(finite ? total : 0.0);
+    term[e] = terminated;
+    timeout[e] = !terminated && b.length >= max_len();
+    done[e] = terminated || timeout[e];
+    StepTrace& tr = traces[e];
+    tr.task = b.task;
+    tr.command = in.command;
+    tr.lin_vel_b = in.lin_vel_b;
+    tr.ang_vel_b = in.ang_vel_b;
+    tr.done = done[e];
+    tr.terminated = terminated;
+  }
+};
+
+Locomotion::Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
+                       int num_envs, uint64_t seed, TaskSource& source, int num_threads) {
+  validate(c);
+  if (num_envs < 1) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": must be >= 1");
+  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, num_threads);
+}
+Locomotion::~Locomotion() = default;
+
+int Locomotion::num_envs() const { return impl_->n; }
+int Locomotion::num_obs() const { return impl_->nobs; }
+double Locomotion::policy_dt() const { return impl_->dt(); }
+int Locomotion::max_episode_length() const { return impl_->max_len(); }
+const LocomotionConfig& Locomotion::config() const { return impl_->cfg; }
+const float* Locomotion::observations() const { return impl_->obs.data(); }
+const float* Locomotion::rewards() const { return impl_->rew.data(); }
+const uint8_t* Locomotion::dones() const { return impl_->done.data(); }
+const uint8_t* Locomotion::time_outs() const { return impl_->timeout.data(); }
+const std::vector<EpisodeRecord>& Locomotion::finished() const { return impl_->finished; }
+const StepTrace& Locomotion::trace(int env) const { return impl_->traces.at(env); }
+int Locomotion::task(int env) const { return impl_->book.at(env).task; }
+int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
+double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
+
+void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) { impl_->phys.set_base_velocity(env, v); }
+
+void Locomotion::reset() {
+  LocomotionImpl& I = *impl_;
+  for (int e = 0; e < I.n; ++e) I.book[e].task = I.source->next_task(e);
+  I.parallel([&](int, int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.reset_env(e), I.observe(e);
+  });
+  I.finished.clear();
+}
+
+void Locomotion::step(const float* actions) {
+  LocomotionImpl& I = *impl_;
+  I.parallel([&](int t, int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.step_env(t, e, actions + size_t(e) * kNumActions);
+  });
+  // serial: record the finished episodes and draw their next tasks (the TaskSource is not thread-safe)
+  I.finished.clear();
+  for (int e = 0; e < I.n; ++e) {
+    if (!I.done[e]) continue;
+    EnvBook& b = I.book[e];
+    EpisodeRecord r;
+    r.env = e;
+    r.task = b.task;
+    r.length = b.length;
+    r.terminated = I.term[e];
+    r.time_out = I.timeout[e];
+    for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k], r.reward += b.sums[k];
+    r.command = {b.command[0], b.command[1], b.command[2]};
+    I.finished.push_back(r);
+    b.task = I.source->next_task(e);
+  }
+  I.parallel([&](int, int lo, int hi) {
+    for (int e = lo; e < hi; ++e) {
+      if (I.done[e]) I.reset_env(e);
+      I.observe(e);
+    }
+  });
+}
+
+std::string Locomotion::save_state() const {
+  const LocomotionImpl& I = *impl_;
+  std::string out = "HERDLOCO1";
+  auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
+  const int32_t hdr[2] = {I.n, I.nobs};
+  put(hdr, sizeof hdr);
+  put(I.book.data(), I.book.size() * sizeof(EnvBook));
+  put(I.obs.data(), I.obs.size() * sizeof(float));
+  I.phys.save(out);
+  return out;
+}
+
+void Locomotion::load_state(const std::string& blob) {
+  LocomotionImpl& I = *impl_;
+  size_t at = 0;
+  auto get = [&](void* p, size_t bytes) {
+    if (at + bytes > blob.size()) throw std::runtime_error("locomotion state: truncated blob");
+    std::memcpy(p, blob.data() + at, bytes);
+    at += bytes;
+  };
+  char magic[9];
+  get(magic, 9);
+  if (std::memcmp(magic, "HERDLOCO1", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
+  int32_t hdr[2];
+  get(hdr, sizeof hdr);
+  if (hdr[0] != I.n || hdr[1] != I.nobs)
+    throw std::runtime_error("locomotion state: saved for " + std::to_string(hdr[0]) + " envs x " +
+                             std::to_string(hdr[1]) + " observations, this task has " + std::to_string(I.n) + " x " +
+                             std::to_string(I.nobs));
+  std::vector<EnvBook> book(I.n);
+  std::vector<float> obs(I.obs.size());
+  get(book.data(), book.size() * sizeof(EnvBook));
+  get(obs.data(), obs.size() * sizeof(float));
+  for (const EnvBook& b : book) I.source->task_info(b.task);  // throws on a task id the source lacks
+  std::vector<const sim::Heightfield*> fields(I.n);
+  for (int e = 0; e < I.n; ++e) fields[e] = &I.terrain->field(I.source->task_info(book[e].task).terrain);
+  I.phys.load(blob, at, fields);
+  if (at != blob.size()) throw std::runtime_error("locomotion state: trailing bytes");
+  I.book = std::move(book);
+  I.obs = std::move(obs);
+}
+
+}  // namespace rl

@@ -1,0 +1,227 @@
+// The velocity-tracking locomotion task of LP-ACRL (SPEC §4) for N ANYmal D envs.
+//
+// One policy step (Locomotion::step), per env:
+//   action     q* = q_default + action_scale a (a = the raw policy output, also "last action")
+//   physics    `decimation` physics steps through the DC motor (sim/step.h), contact bookkeeping
+//              per physics step: foot contacts and air time, base contact, thigh/shank contacts
+//   pushes     every push interval (uniform in [10, 15] s, per env) the base's world x-y velocity
+//              gets +- push_vel (uniform)
+//   reward     each SPEC §4 term times its weight times the policy dt; per-term episode sums
+//   done       terminated (base contact) or time-out (episode_length_s); the time-out flag is set
+//              only when the episode was not terminated at the same step (time-outs bootstrap)
+//   reset      finished envs take a new task from the TaskSource, a command drawn uniformly inside
+//              the task's |cmd| intervals with a uniform random sign, a spawn of the task's terrain
+//   observe    SPEC §4's order, IsaacLab's uniform noise; the height scan when enabled
+// Randomness is per env (a splitmix64 stream seeded from (seed, env)), so results do not depend on
+// the number of threads. The rl module knows no curriculum: task ids and command intervals come
+// from the TaskSource the caller (tools/) implements.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/model.h"
+#include "terrain/layout.h"
+
+namespace rl {
+
+// weights of SPEC §4's reward terms (the paper's); each term = weight * definition * policy dt
+struct RewardWeights {
+  double track_lin_vel_xy = 1.0;     // phi(v*_xy - v_xy)
+  double track_ang_vel_z = 0.5;      // phi(w*_z - w_z)
+  double lin_vel_z = 4.0;            // -v_z^2
+  double ang_vel_xy = 0.05;          // -|w_xy|^2
+  double joint_motion = 0.001;       // -|qddot|^2 - |qdot|^2
+  double joint_torque = 0.00002;     // -|tau|^2
+  double action_rate = 0.25;         // -|a_t - a_{t-1}|^2
+  double collisions = 0.001;         // -(thigh and shank bodies in contact)
+  double feet_air_time = 2.0;        // sum over touchdowns of (t_air - air_time_target)
+};
+
+enum RewardTerm {
+  kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointMotion, kJointTorque, kActionRate,
+  kCollisions, kFeetAirTime, kNumRewardTerms
+};
+// the config key and log name of a term (IsaacLab's spelling where it has the term)
+const char* reward_term_name(int term);
+
+// IsaacLab's uniform observation noise U(-n, n) per entry (velocity_env_cfg.py)
+struct ObsNoise {
+  bool enabled = true;
+  double lin_vel = 0.1, ang_vel = 0.2, gravity = 0.05, joint_pos = 0.01, joint_vel = 1.5, height = 0.1;
+};
+
+// domain randomization, drawn per env once at start-up (IsaacLab's "startup" events), pushes per
+// interval. Friction: legged_gym's range (IsaacLab's velocity task keeps 0.8 static / 0.6 dynamic).
+struct Randomization {
+  double friction_lo = 0.5, friction_hi = 1.25;
+  double added_mass_lo = -5.0, added_mass_hi = 5.0;   // kg at the base CoM
+  bool push = true;
+  double push_interval_lo = 10.0, push_interval_hi = 15.0;  // s
+  double push_vel = 0.5;                                     // m/s, x and y each in [-v, v]
+};
+
+struct LocomotionConfig {
+  double episode_length_s = 20.0;
+  double physics_dt = 0.005;
+  int decimation = 4;                 // physics steps per policy step (policy dt 0.02)
+  double action_scale = 0.5;
+  bool height_scan = false;           // 323 observations with it, 48 without
+  double kp = 80.0, kd = 2.0;         // DC motor gains (SPEC §1)
+  double base_contact_threshold = 1.0;  // N: a contact force on the base above it terminates (IsaacLab)
+  double collision_threshold = 1.0;     // N: a thigh/shank body contact force above it counts
+  double foot_contact_threshold = 1.0;  // N: a foot is in contact above it (air time)
+  double air_time_target = 0.5;         // s, the air-time reward's offset
+  double air_time_min_command = 0.1;    // m/s: the air-time reward is 0 below this |v*_xy| (IsaacLab)
+  bool random_yaw = true;             // spawn yaw uniform in [-pi, pi)
+  RewardWeights rewards;
+  ObsNoise noise;
+  Randomization randomization;
+};
+
+// throws std::invalid_argument naming the key (env.<key>) and the value
+void validate(const LocomotionConfig& c);
+
+// |command| interval of one axis, the sign drawn uniformly; with random_sign false the command is
+// uniform in [lo, hi] as given (play: a fixed signed command with lo = hi)
+struct CommandRange {
+  double lo = 0.0, hi = 0.0;
+  bool random_sign = true;
+};
+// what a task id means to the env: |v_x*|, |v_y*|, |w_z*| intervals and its terrain
+struct TaskInfo {
+  std::array<CommandRange, 3> command;
+  terrain::TerrainKey terrain;
+};
+
+// the owner of the task distribution (tools/ wires a curriculum behind it); called serially
+class TaskSource {
+ public:
+  virtual ~TaskSource() = default;
+  virtual int next_task(int env) = 0;
+  virtual TaskInfo task_info(int task) const = 0;
+};
+
+// ---- the per-env maths, as pure functions (tested on hand-built cases) ----
+
+inline constexpr int kNumActions = 12;
+inline constexpr int kNumProprio = 48;
+int num_observations(const LocomotionConfig& c);  // 48 or 48 + 275
+
+// one env's observation before noise, in SPEC §4's order
+struct ObsInput {
+  std::array<double, 3> lin_vel_b{}, ang_vel_b{}, gravity_b{}, command{};
+  std::array<double, 12> joint_pos_rel{}, joint_vel{}, last_action{};
+  const float* height = nullptr;  // 275 height-scan values when the config has the scan
+};
+// writes num_observations(c) values; noise: U(-n, n) per entry from `uniform` (a [0, 1) source)
+void write_observation(const LocomotionConfig& c, const ObsInput& in, float* out);
+// adds the noise in place, drawing one uniform per entry in order
+template <class Uniform>
+void add_observation_noise(const LocomotionConfig& c, float* obs, Uniform&& uniform);
+
+// one env's quantities of a policy step for the rewards
+struct RewardInput {
+  std::array<double, 3> command{};             // v*_x, v*_y, w*_z
+  std::array<double, 3> lin_vel_b{}, ang_vel_b{};
+  std::array<double, 12> joint_acc{}, joint_vel{}, joint_torque{}, action{}, last_action{};
+  int collisions = 0;                          // thigh/shank bodies in contact
+  double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
+};
+// out[t] = weight_t * term_t * dt for every term
+void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
+                  std::array<double, kNumRewardTerms>& out);
+
+// foot air time (IsaacLab's ContactSensor track_air_time): per physics step, feet in contact
+// end their air phase; returns the sum over feet that touched down in this step of (t_air - target)
+struct FeetAirTime {
+  std::array<double, 4> air{};       // s in the air so far (0 while in contact)
+  std::array<bool, 4> contact{};     // contact at the last update
+  double update(const std::array<bool, 4>& in_contact, double dt, double target);
+};
+
+// world <- base rotation of a quaternion (w, x, y, z) applied transposed: R^T x
+std::array<double, 3> rotate_to_base(const double* quat_wxyz, const std::array<double, 3>& x_world);
+
+// what a finished episode was
+struct EpisodeRecord {
+  int env = 0, task = 0;
+  int length = 0;                  // policy steps
+  bool terminated = false, time_out = false;
+  double reward = 0.0;             // sum of all terms
+  std::array<double, kNumRewardTerms> terms{};
+  std::array<double, 3> command{};
+};
+
+// what one env did in the last policy step (before a reset): for play / eval statistics
+struct StepTrace {
+  int task = 0;
+  std::array<double, 3> command{};
+  std::array<double, 3> lin_vel_b{}, ang_vel_b{};
+  bool done = false, terminated = false;
+};
+
+struct LocomotionImpl;
+
+class Locomotion {
+ public:
+  // the TaskSource must outlive the task; terrain must hold every task's terrain key.
+  // num_threads: env stepping threads (results do not depend on it)
+  Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
+             int num_envs, uint64_t seed, TaskSource& source, int num_threads = 1);
+  ~Locomotion();
+  Locomotion(const Locomotion&) = delete;
+  Locomotion& operator=(const Locomotion&) = delete;
+
+  int num_envs() const;
+  int num_obs() const;
+  int num_actions() const { return kNumActions; }
+  double policy_dt() const;
+  int max_episode_length() const;  // policy steps
+  const LocomotionConfig& config() const;
+
+  // every env: a new task, a reset, its observation
+  void reset();
+  // one policy step with actions (12 x N, column-major: env n at actions + 12 n)
+  void step(const float* actions);
+
+  const float* observations() const;   // num_obs x N
+  const float* rewards() const;        // N
+  const uint8_t* dones() const;        // N
+  const uint8_t* time_outs() const;    // N
+  const std::vector<EpisodeRecord>& finished() const;  // episodes that ended in the last step
+  const StepTrace& trace(int env) const;
+  int task(int env) const;
+  int episode_length(int env) const;
+  // base height and joint state of env (play)
+  double base_height(int env) const;
+
+  // sets one env's base velocity (world), for tests
+  void set_base_velocity(int env, const std::array<double, 3>& v_world);
+
+  // every env's state, RNG and episode bookkeeping as bytes (a checkpoint's blob); load_state
+  // throws std::runtime_error on a blob of another size or layout
+  std::string save_state() const;
+  void load_state(const std::string& blob);
+
+ private:
+  std::unique_ptr<LocomotionImpl> impl_;
+};
+
+template <class Uniform>
+void add_observation_noise(const LocomotionConfig& c, float* obs, Uniform&& uniform) {
+  if (!c.noise.enabled) return;
+  const ObsNoise& n = c.noise;
+  // per block of SPEC §4's order: (size, amplitude); the command and last action get none
+  const std::array<std::pair<int, double>, 8> blocks = {{{3, n.lin_vel}, {3, n.ang_vel}, {3, n.gravity},
+                                                         {3, 0.0}, {12, n.joint_pos}, {12, n.joint_vel},
+                                                         {12, 0.0}, {c.height_scan ? 275 : 0, n.height}}};
+  int i = 0;
+  for (const auto& [size, amp] : blocks)
+    for (int k = 0; k < size; ++k, ++i)
+      if (amp > 0.0) obs[i] += float(amp * (2.0 * uniform() - 1.0));
+}
+
+}  // namespace rl

@@ -1,0 +1,38 @@
+# Experiment A (SPEC §5): flat ground, |v_x*| in [0, 4] m/s in 8 tasks of 0.5 m/s, v_y* = w_z* = 0,
+# no height scan, [128, 128, 128] networks, 4096 envs, 300 PPO iterations, uniform task sampling.
+# Every key not given here keeps its default (tools/support/config.h, rl/locomotion.h,
+# rl/ppo/config.h, curriculum/curriculum.h); `herd train` writes the resolved config into the run.
+experiment_name: flat
+seed: 1
+num_envs: 4096
+max_iterations: 300
+save_interval: 50
+
+env:
+  episode_length_s: 20.0
+  decimation: 4
+  action_scale: 0.5
+  height_scan: false
+  rewards:  # the paper's weights (SPEC §4), each term times the policy dt 0.02
+    track_lin_vel_xy_exp: 1.0
+    track_ang_vel_z_exp: 0.5
+    lin_vel_z_l2: 4.0
+    ang_vel_xy_l2: 0.05
+    joint_motion_l2: 0.001
+    dof_torques_l2: 0.00002
+    action_rate_l2: 0.25
+    undesired_contacts: 0.001
+    feet_air_time: 2.0
+
+tasks:
+  vx: {lo: 0.0, hi: 4.0, cells: 8}
+  vy: {lo: 0.0, hi: 0.0, cells: 1}
+  wz: {lo: 0.0, hi: 0.0, cells: 1}
+  terrain: [flat]
+
+curriculum:
+  strategy: uniform
+
+ppo:
+  actor_hidden: [128, 128, 128]
+  critic_hidden: [128, 128, 128]

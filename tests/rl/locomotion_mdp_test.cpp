@@ -1,0 +1,207 @@
+// The locomotion task's per-env maths on hand-built cases: observation layout, noise, every reward
+// term, foot air time, the base-frame rotation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "rl/locomotion.h"
+
+namespace {
+
+rl::ObsInput known_input() {
+  rl::ObsInput in;
+  for (int i = 0; i < 3; ++i) {
+    in.lin_vel_b[i] = 1 + i;      // 1 2 3
+    in.ang_vel_b[i] = 10 + i;     // 10 11 12
+    in.gravity_b[i] = 20 + i;     // 20 21 22
+    in.command[i] = 30 + i;       // 30 31 32
+  }
+  for (int j = 0; j < 12; ++j) {
+    in.joint_pos_rel[j] = 100 + j;
+    in.joint_vel[j] = 200 + j;
+    in.last_action[j] = 300 + j;
+  }
+  return in;
+}
+
+TEST(LocomotionMdp, ObservationLayoutWithoutHeightScan) {
+  rl::LocomotionConfig c;
+  ASSERT_EQ(rl::num_observations(c), 48);
+  std::vector<float> o(48, -1.0f);
+  rl::write_observation(c, known_input(), o.data());
+  // SPEC §4's order, unscaled (IsaacLab's velocity task has no observation scales)
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(o[i], 1 + i);
+    EXPECT_EQ(o[3 + i], 10 + i);
+    EXPECT_EQ(o[6 + i], 20 + i);
+    EXPECT_EQ(o[9 + i], 30 + i);
+  }
+  for (int j = 0; j < 12; ++j) {
+    EXPECT_EQ(o[12 + j], 100 + j);
+    EXPECT_EQ(o[24 + j], 200 + j);
+    EXPECT_EQ(o[36 + j], 300 + j);
+  }
+}
+
+TEST(LocomotionMdp, ObservationWithHeightScanAppendsTheScan) {
+  rl::LocomotionConfig c;
+  c.height_scan = true;
+  ASSERT_EQ(rl::num_observations(c), 323);
+  std::vector<float> scan(275);
+  for (int p = 0; p < 275; ++p) scan[p] = 0.001f * p;
+  rl::ObsInput in = known_input();
+  std::vector<float> o(323);
+  EXPECT_THROW(rl::write_observation(c, in, o.data()), std::invalid_argument);  // no scan given
+  in.height = scan.data();
+  rl::write_observation(c, in, o.data());
+  EXPECT_EQ(o[47], 311);
+  for (int p = 0; p < 275; ++p) EXPECT_EQ(o[48 + p], scan[p]);
+}
+
+TEST(LocomotionMdp, NoiseAmplitudesPerBlock) {
+  rl::LocomotionConfig c;
+  c.height_scan = true;
+  std::vector<float> o(323, 0.0f);
+  // the extreme uniform draws: u = 1 - 2^-53 gives +n, u = 0 gives -n
+  rl::add_observation_noise(c, o.data(), [] { return 0.0; });
+  const rl::ObsNoise& n = c.noise;
+  auto expect_block = [&](int lo, int size, double amp) {
+    for (int i = lo; i < lo + size; ++i) EXPECT_FLOAT_EQ(o[i], float(-amp)) << "entry " << i;
+  };
+  expect_block(0, 3, n.lin_vel);
+  expect_block(3, 3, n.ang_vel);
+  expect_block(6, 3, n.gravity);
+  expect_block(9, 3, 0.0);  // command: no noise
+  expect_block(12, 12, n.joint_pos);
+  expect_block(24, 12, n.joint_vel);
+  expect_block(36, 12, 0.0);  // last action: no noise
+  expect_block(48, 275, n.height);
+  // disabled: untouched
+  c.noise.enabled = false;
+  std::vector<float> z(323, 0.5f);
+  rl::add_observation_noise(c, z.data(), [] { return 0.0; });
+  for (float x : z) EXPECT_EQ(x, 0.5f);
+}
+
+rl::RewardInput zero_input() { return rl::RewardInput{}; }
+
+TEST(LocomotionMdp, TrackingTermsArePhiOfTheError) {
+  rl::LocomotionConfig c;
+  const double dt = 0.02;
+  rl::RewardInput in = zero_input();
+  in.command = {1.0, 0.5, -0.3};
+  in.lin_vel_b = {0.8, 0.1, 0.0};
+  in.ang_vel_b = {0.0, 0.0, 0.2};
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, dt, r);
+  const double e_lin = 0.2 * 0.2 + 0.4 * 0.4, e_ang = 0.5 * 0.5;
+  EXPECT_NEAR(r[rl::kTrackLinVelXy], 1.0 * std::exp(-e_lin / 0.25) * dt, 1e-15);
+  EXPECT_NEAR(r[rl::kTrackAngVelZ], 0.5 * std::exp(-e_ang / 0.25) * dt, 1e-15);
+  // perfect tracking: the weights times dt
+  in.lin_vel_b = {1.0, 0.5, 0.0};
+  in.ang_vel_b = {0.0, 0.0, -0.3};
+  rl::reward_terms(c, in, dt, r);
+  EXPECT_DOUBLE_EQ(r[rl::kTrackLinVelXy], 0.02);
+  EXPECT_DOUBLE_EQ(r[rl::kTrackAngVelZ], 0.01);
+}
+
+TEST(LocomotionMdp, PenaltyTerms) {
+  rl::LocomotionConfig c;
+  const double dt = 0.02;
+  rl::RewardInput in = zero_input();
+  in.lin_vel_b = {0.0, 0.0, 0.5};
+  in.ang_vel_b = {0.3, -0.4, 9.0};  // w_z does not enter the roll/pitch term
+  in.joint_acc[0] = 10.0;
+  in.joint_vel[11] = 2.0;
+  in.joint_torque[3] = 50.0;
+  in.action[5] = 1.0;
+  in.last_action[5] = 0.5;
+  in.action[6] = -1.0;
+  in.collisions = 3;
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, dt, r);
+  EXPECT_DOUBLE_EQ(r[rl::kLinVelZ], -4.0 * 0.25 * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kAngVelXy], -0.05 * (0.09 + 0.16) * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kJointMotion], -0.001 * (100.0 + 4.0) * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kJointTorque], -0.00002 * 2500.0 * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kActionRate], -0.25 * (0.25 + 1.0) * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kCollisions], -0.001 * 3 * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kFeetAirTime], 0.0);
+  // weights come from the config
+  c.rewards.lin_vel_z = 1.0;
+  rl::reward_terms(c, in, dt, r);
+  EXPECT_DOUBLE_EQ(r[rl::kLinVelZ], -0.25 * dt);
+}
+
+TEST(LocomotionMdp, AirTimeRewardOnTouchdownOnlyWhenMoving) {
+  rl::LocomotionConfig c;
+  rl::RewardInput in = zero_input();
+  in.air_time_sum = 0.3;  // e.g. a 0.8 s swing minus 0.5
+  in.command = {1.0, 0.0, 0.0};
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFeetAirTime], 2.0 * 0.3 * 0.02);
+  in.command = {0.05, 0.0, 0.5};  // |v*_xy| below 0.1: gated off
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFeetAirTime], 0.0);
+}
+
+TEST(LocomotionMdp, FeetAirTimeCountsTheSwingAtTouchdown) {
+  rl::FeetAirTime ft;
+  ft.contact = {true, true, true, true};
+  const double dt = 0.005, target = 0.5;
+  // foot 0 lifts for 160 steps (0.8 s), the others stay down
+  double total = 0;
+  for (int k = 0; k < 160; ++k) total += ft.update({false, true, true, true}, dt, target);
+  EXPECT_EQ(total, 0.0);
+  EXPECT_NEAR(ft.air[0], 0.8, 1e-12);
+  // touchdown: (t_air - target) once, counting the touchdown step's dt as air
+  const double r = ft.update({true, true, true, true}, dt, target);
+  EXPECT_NEAR(r, 0.8 + dt - 0.5, 1e-12);
+  EXPECT_EQ(ft.air[0], 0.0);
+  EXPECT_EQ(ft.update({true, true, true, true}, dt, target), 0.0);
+  // a short swing is penalized
+  ft.update({true, false, true, true}, dt, target);
+  EXPECT_NEAR(ft.update({true, true, true, true}, dt, target), 2 * dt - 0.5, 1e-12);
+}
+
+TEST(LocomotionMdp, RotateToBase) {
+  // yaw 90 degrees: world x is the base's -y; gravity stays -z
+  const double q[4] = {std::cos(M_PI / 4), 0, 0, std::sin(M_PI / 4)};
+  auto v = rl::rotate_to_base(q, {1.0, 0.0, 0.0});
+  EXPECT_NEAR(v[0], 0.0, 1e-15);
+  EXPECT_NEAR(v[1], -1.0, 1e-15);
+  EXPECT_NEAR(v[2], 0.0, 1e-15);
+  // roll 90 degrees about x: world -z gravity appears along base -y
+  const double qr[4] = {std::cos(M_PI / 4), std::sin(M_PI / 4), 0, 0};
+  auto g = rl::rotate_to_base(qr, {0.0, 0.0, -1.0});
+  EXPECT_NEAR(g[0], 0.0, 1e-15);
+  EXPECT_NEAR(g[1], -1.0, 1e-15);
+  EXPECT_NEAR(g[2], 0.0, 1e-15);
+}
+
+TEST(LocomotionMdp, ValidateNamesTheKey) {
+  rl::LocomotionConfig c;
+  c.decimation = 0;
+  try {
+    rl::validate(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("env.decimation"), std::string::npos) << e.what();
+  }
+  c = {};
+  c.randomization.friction_hi = 0.1;
+  EXPECT_THROW(rl::validate(c), std::invalid_argument);
+}
+
+TEST(LocomotionMdp, TermNamesAreUniqueAndBounded) {
+  std::set<std::string> names;
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) names.insert(rl::reward_term_name(k));
+  EXPECT_EQ(int(names.size()), rl::kNumRewardTerms);
+  EXPECT_THROW(rl::reward_term_name(rl::kNumRewardTerms), std::out_of_range);
+}
+
+}  // namespace

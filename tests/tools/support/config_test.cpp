@@ -1,0 +1,126 @@
+// The training config: named tasks, overrides, unknown keys and bad values named, round trip.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "tools/support/config.h"
+
+namespace {
+
+std::string error_of(const std::string& yaml, const std::vector<std::string>& ov = {}) {
+  try {
+    tools::parse_train_config(yaml, "my.yaml", ov);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, FlatTaskIsExperimentA) {
+  const tools::TrainConfig c = tools::load_train_config(tools::task_config_path("flat"));
+  EXPECT_EQ(c.experiment_name, "flat");
+  EXPECT_EQ(c.num_envs, 4096);
+  EXPECT_EQ(c.max_iterations, 300);
+  EXPECT_FALSE(c.env.height_scan);
+  EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{128, 128, 128}));
+  EXPECT_EQ(c.ppo.critic_hidden, (std::vector<int>{128, 128, 128}));
+  EXPECT_EQ(c.curriculum.strategy, "uniform");
+  const curriculum::TaskSpace space(tools::task_space_config(c.tasks));
+  ASSERT_EQ(space.num_tasks(), 8);
+  ASSERT_EQ(space.num_dims(), 1);
+  EXPECT_EQ(space.dim(0).name, "vx");
+  EXPECT_DOUBLE_EQ(space.interval(7, 0).a, 3.5);
+  EXPECT_DOUBLE_EQ(space.interval(7, 0).b, 4.0);
+}
+
+TEST(Config, UnknownTaskListsTheTasks) {
+  try {
+    tools::task_config_path("no_such_task");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no_such_task"), std::string::npos) << m;
+    EXPECT_NE(m.find("flat"), std::string::npos) << m;
+  }
+}
+
+TEST(Config, DefaultsWhenKeysAreMissing) {
+  const tools::TrainConfig c = tools::parse_train_config("num_envs: 8\n", "my.yaml");
+  EXPECT_EQ(c.num_envs, 8);
+  EXPECT_DOUBLE_EQ(c.env.rewards.feet_air_time, 2.0);
+  EXPECT_EQ(c.ppo.num_steps_per_env, 24);
+}
+
+TEST(Config, UnknownKeyNamesTheKeyAndTheFile) {
+  std::string m = error_of("env:\n  rewards:\n    not_a_term: 1.0\n");
+  EXPECT_NE(m.find("env.rewards.not_a_term"), std::string::npos) << m;
+  EXPECT_NE(m.find("my.yaml"), std::string::npos) << m;
+  m = error_of("nmu_envs: 3\n");
+  EXPECT_NE(m.find("'nmu_envs'"), std::string::npos) << m;
+  // a real file: the error names its path
+  const std::string path = testing::TempDir() + "/herd_config_unknown.yaml";
+  std::ofstream(path) << "ppo:\n  gamma: 0.9\n  gama: 0.9\n";
+  try {
+    tools::load_train_config(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find("ppo.gama"), std::string::npos) << m;
+  }
+}
+
+TEST(Config, BadValueNamesTheValueAndKey) {
+  std::string m = error_of("num_envs: many\n");
+  EXPECT_NE(m.find("'many'"), std::string::npos) << m;
+  EXPECT_NE(m.find("num_envs"), std::string::npos) << m;
+  m = error_of("ppo:\n  actor_hidden: [128, x]\n");
+  EXPECT_NE(m.find("'x'"), std::string::npos) << m;
+  EXPECT_NE(m.find("ppo.actor_hidden[1]"), std::string::npos) << m;
+  m = error_of("env: 3\n");
+  EXPECT_NE(m.find("must be a map"), std::string::npos) << m;
+  m = error_of("ppo:\n  schedule: sometimes\n");
+  EXPECT_NE(m.find("'sometimes'"), std::string::npos) << m;
+  m = error_of("seed: -3\n");
+  EXPECT_NE(m.find("'-3'"), std::string::npos) << m;
+  // range checks after reading
+  m = error_of("num_envs: 0\n");
+  EXPECT_NE(m.find("num_envs"), std::string::npos) << m;
+  m = error_of("tasks:\n  terrain: [lava]\n");
+  EXPECT_NE(m.find("lava"), std::string::npos) << m;
+  EXPECT_NE(error_of("num_envs: [1\n").find("malformed YAML"), std::string::npos);
+}
+
+TEST(Config, DottedOverrides) {
+  const tools::TrainConfig c = tools::parse_train_config(
+      "num_envs: 8\n", "my.yaml",
+      {"num_envs=16", "env.rewards.lin_vel_z_l2=2.5", "ppo.actor_hidden=[64, 32]", "env.noise.enabled=false"});
+  EXPECT_EQ(c.num_envs, 16);
+  EXPECT_DOUBLE_EQ(c.env.rewards.lin_vel_z, 2.5);
+  EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{64, 32}));
+  EXPECT_FALSE(c.env.noise.enabled);
+  // an unknown override key names the override, not the file
+  std::string m = error_of("num_envs: 8\n", {"env.rewards.nope=1"});
+  EXPECT_NE(m.find("override 'env.rewards.nope'"), std::string::npos) << m;
+  m = error_of("", {"ppo.gamma=abc"});
+  EXPECT_NE(m.find("'abc'"), std::string::npos) << m;
+  EXPECT_NE(m.find("override 'ppo.gamma'"), std::string::npos) << m;
+  EXPECT_NE(error_of("", {"no_equals_sign"}).find("key.path=value"), std::string::npos);
+  EXPECT_NE(error_of("num_envs: 8\n", {"num_envs.x=1"}).find("not a section"), std::string::npos);
+}
+
+TEST(Config, YamlRoundTrip) {
+  tools::TrainConfig c = tools::parse_train_config("", "my.yaml",
+                                                   {"env.rewards.undesired_contacts=0.1", "ppo.learning_rate=0.000123456789",
+                                                    "run_name=abc", "curriculum.strategy=lp"});
+  const std::string y = tools::to_yaml(c);
+  const tools::TrainConfig d = tools::parse_train_config(y, "resolved.yaml");
+  EXPECT_EQ(tools::to_yaml(d), y);
+  EXPECT_DOUBLE_EQ(d.ppo.learning_rate, 0.000123456789);
+  EXPECT_EQ(d.run_name, "abc");
+  EXPECT_EQ(d.curriculum.strategy, "lp");
+}
+
+}  // namespace

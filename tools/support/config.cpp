@@ -1,0 +1,451 @@
+// The training config: one field list (visit_*) read from YAML, written back as YAML.
+#include "tools/support/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "terrain/generators.h"
+
+#ifndef HERD_SOURCE_DIR
+#error "tools/support/config.cpp needs HERD_SOURCE_DIR (tools/CMakeLists.txt defines it)"
+#endif
+
+namespace tools {
+
+std::string task_config_dir() { return std::string(HERD_SOURCE_DIR) + "/rl/tasks"; }
+
+std::string task_config_path(const std::string& task) {
+  const std::string path = task_config_dir() + "/" + task + ".yaml";
+  if (task.empty() || task.find('/') != std::string::npos || !std::filesystem::exists(path)) {
+    std::string names;
+    if (std::filesystem::is_directory(task_config_dir()))
+      for (const auto& f : std::filesystem::directory_iterator(task_config_dir()))
+        if (f.path().extension() == ".yaml") names += (names.empty() ? "" : ", ") + f.path().stem().string();
+    throw std::invalid_argument("unknown task '" + task + "': no " + path + " (tasks: " + names + ")");
+  }
+  return path;
+}
+
+namespace {
+
+// ---- the field list, once for reading and writing ----
+
+template <class V>
+void visit(V& v, CommandAxisConfig& a) {
+  v.field("lo", a.lo);
+  v.field("hi", a.hi);
+  v.field("cells", a.cells);
+}
+
+template <class V>
+void visit(V& v, rl::LocomotionConfig& c) {
+  v.field("episode_length_s", c.episode_length_s);
+  v.field("physics_dt", c.physics_dt);
+  v.field("decimation", c.decimation);
+  v.field("action_scale", c.action_scale);
+  v.field("height_scan", c.height_scan);
+  v.field("kp", c.kp);
+  v.field("kd", c.kd);
+  v.field("base_contact_threshold", c.base_contact_threshold);
+  v.field("collision_threshold", c.collision_threshold);
+  v.field("foot_contact_threshold", c.foot_contact_threshold);
+  v.field("air_time_target", c.air_time_target);
+  v.field("air_time_min_command", c.air_time_min_command);
+  v.field("random_yaw", c.random_yaw);
+  v.section("rewards", [&] {
+    rl::RewardWeights& w = c.rewards;
+    v.field(rl::reward_term_name(rl::kTrackLinVelXy), w.track_lin_vel_xy);
+    v.field(rl::reward_term_name(rl::kTrackAngVelZ), w.track_ang_vel_z);
+    v.field(rl::reward_term_name(rl::kLinVelZ), w.lin_vel_z);
+    v.field(rl::reward_term_name(rl::kAngVelXy), w.ang_vel_xy);
+    v.field(rl::reward_term_name(rl::kJointMotion), w.joint_motion);
+    v.field(rl::reward_term_name(rl::kJointTorque), w.joint_torque);
+    v.field(rl::reward_term_name(rl::kActionRate), w.action_rate);
+    v.field(rl::reward_term_name(rl::kCollisions), w.collisions);
+    v.field(rl::reward_term_name(rl::kFeetAirTime), w.feet_air_time);
+  });
+  v.section("noise", [&] {
+    rl::ObsNoise& n = c.noise;
+    v.field("enabled", n.enabled);
+    v.field("lin_vel", n.lin_vel);
+    v.field("ang_vel", n.ang_vel);
+    v.field("gravity", n.gravity);
+    v.field("joint_pos", n.joint_pos);
+    v.field("joint_vel", n.joint_vel);
+    v.field("height", n.height);
+  });
+  v.section("randomization", [&] {
+    rl::Randomization& r = c.randomization;
+    v.field("friction_lo", r.friction_lo);
+    v.field("friction_hi", r.friction_hi);
+    v.field("added_mass_lo", r.added_mass_lo);
+    v.field("added_mass_hi", r.added_mass_hi);
+    v.field("push", r.push);
+    v.field("push_interval_lo", r.push_interval_lo);
+    v.field("push_interval_hi", r.push_interval_hi);
+    v.field("push_vel", r.push_vel);
+  });
+}
+
+template <class V>
+void visit(V& v, curriculum::CurriculumConfig& c) {
+  v.field("strategy", c.strategy);
+  v.field("beta", c.beta);
+  v.field("floor", c.floor);
+  v.field("stage_length", c.stage_length);
+  v.section("estimator", [&] {
+    v.field("kind", c.estimator.kind);
+    v.field("ema_alpha", c.estimator.ema_alpha);
+    v.field("window", c.estimator.window);
+    v.field("unsampled", c.estimator.unsampled);
+  });
+  v.section("sc", [&] {
+    v.field("dim", c.sc.dim);
+    v.field("base", c.sc.base);
+    v.field("gain", c.sc.gain);
+    v.field("rate", c.sc.rate);
+    v.field("center", c.sc.center);
+  });
+  v.field("seed", c.seed);
+}
+
+template <class V>
+void visit(V& v, rl::PpoConfig& c) {
+  v.field("actor_hidden", c.actor_hidden);
+  v.field("critic_hidden", c.critic_hidden);
+  v.field("init_noise_std", c.init_noise_std);
+  v.field("num_steps_per_env", c.num_steps_per_env);
+  v.field("gamma", c.gamma);
+  v.field("lam", c.lam);
+  v.field("num_learning_epochs", c.num_learning_epochs);
+  v.field("num_mini_batches", c.num_mini_batches);
+  v.field("clip_param", c.clip_param);
+  v.field("use_clipped_value_loss", c.use_clipped_value_loss);
+  v.field("value_loss_coef", c.value_loss_coef);
+  v.field("entropy_coef", c.entropy_coef);
+  v.field("max_grad_norm", c.max_grad_norm);
+  v.field("learning_rate", c.learning_rate);
+  v.field("schedule", c.schedule);
+  v.field("desired_kl", c.desired_kl);
+  v.field("empirical_normalization", c.empirical_normalization);
+  v.field("num_threads", c.num_threads);
+}
+
+template <class V>
+void visit(V& v, TrainConfig& c) {
+  v.field("experiment_name", c.experiment_name);
+  v.field("run_name", c.run_name);
+  v.field("seed", c.seed);
+  v.field("num_envs", c.num_envs);
+  v.field("max_iterations", c.max_iterations);
+  v.field("save_interval", c.save_interval);
+  v.field("num_threads", c.num_threads);
+  v.section("env", [&] { visit(v, c.env); });
+  v.section("tasks", [&] {
+    v.section("vx", [&] { visit(v, c.tasks.vx); });
+    v.section("vy", [&] { visit(v, c.tasks.vy); });
+    v.section("wz", [&] { visit(v, c.tasks.wz); });
+    v.field("terrain", c.tasks.terrain);
+    v.field("terrain_level", c.tasks.terrain_level);
+  });
+  v.section("curriculum", [&] { visit(v, c.curriculum); });
+  v.section("ppo", [&] { visit(v, c.ppo); });
+}
+
+// ---- reading ----
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+class Reader {
+ public:
+  Reader(const YAML::Node& root, std::string source, std::set<std::string> override_keys)
+      : source_(std::move(source)), overrides_(std::move(override_keys)) {
+    stack_.push_back(root);
+  }
+
+  template <class T>
+  void field(const char* key, T& out) {
+    const YAML::Node& cur = stack_.back();
+    used_.back().insert(key);
+    if (!cur[key]) return;
+    convert(cur[key], path(key), out);
+  }
+
+  void section(const char* key, const std::function<void()>& body) {
+    const YAML::Node cur = stack_.back();
+    used_.back().insert(key);
+    if (!cur[key]) return;
+    const YAML::Node sub = cur[key];
+    if (!sub.IsMap()) throw std::invalid_argument(where(path(key)) + ": key '" + path(key) + "' must be a map, not '" + scalar_text(sub) + "'");
+    stack_.push_back(sub);
+    used_.emplace_back();
+    prefix_.push_back(key);
+    body();
+    check_unknown();
+    prefix_.pop_back();
+    used_.pop_back();
+    stack_.pop_back();
+  }
+
+  // the keys of the current map that no field consumed
+  void check_unknown() const {
+    for (const auto& kv : stack_.back()) {
+      const std::string k = kv.first.as<std::string>();
+      if (!used_.back().count(k)) throw std::invalid_argument(where(path(k)) + ": unknown key '" + path(k) + "'");
+    }
+  }
+
+ private:
+  std::string path(const std::string& key) const {
+    std::string p;
+    for (const auto& s : prefix_) p += s + ".";
+    return p + key;
+  }
+  // the override that set a key, else the file
+  std::string where(const std::string& key) const {
+    for (const auto& o : overrides_)
+      if (o == key || key.rfind(o + ".", 0) == 0) return "override '" + o + "'";
+    return source_;
+  }
+  [[noreturn]] void bad(const YAML::Node& n, const std::string& key, const char* expected) const {
+    throw std::invalid_argument(where(key) + ": bad value '" + scalar_text(n) + "' for key '" + key + "': expected " + expected);
+  }
+  template <class T>
+  void as_scalar(const YAML::Node& n, const std::string& key, T& out, const char* expected) {
+    if (!n.IsScalar()) bad(n, key, expected);
+    try {
+      out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      bad(n, key, expected);
+    }
+  }
+  void convert(const YAML::Node& n, const std::string& key, double& out) { as_scalar(n, key, out, "a number"); }
+  void convert(const YAML::Node& n, const std::string& key, int& out) { as_scalar(n, key, out, "an integer"); }
+  void convert(const YAML::Node& n, const std::string& key, uint64_t& out) {
+    if (n.IsScalar() && !n.Scalar().empty() && n.Scalar()[0] == '-') bad(n, key, "a non-negative integer");
+    as_scalar(n, key, out, "a non-negative integer");
+  }
+  void convert(const YAML::Node& n, const std::string& key, bool& out) { as_scalar(n, key, out, "true or false"); }
+  void convert(const YAML::Node& n, const std::string& key, std::string& out) {
+    if (n.IsNull()) {
+      out.clear();
+      return;
+    }
+    as_scalar(n, key, out, "a string");
+  }
+  void convert(const YAML::Node& n, const std::string& key, rl::LrSchedule& out) {
+    std::string s;
+    as_scalar(n, key, s, "adaptive or fixed");
+    if (s == "adaptive") out = rl::LrSchedule::Adaptive;
+    else if (s == "fixed") out = rl::LrSchedule::Fixed;
+    else bad(n, key, "adaptive or fixed");
+  }
+  void convert(const YAML::Node& n, const std::string& key, curriculum::EstimatorKind& out) {
+    std::string s;
+    as_scalar(n, key, s, "mean, ema or window");
+    try {
+      out = curriculum::estimator_from_name(s);
+    } catch (const std::exception&) {
+      bad(n, key, "mean, ema or window");
+    }
+  }
+  void convert(const YAML::Node& n, const std::string& key, curriculum::UnsampledPolicy& out) {
+    std::string s;
+    as_scalar(n, key, s, "carry or hold");
+    try {
+      out = curriculum::unsampled_from_name(s);
+    } catch (const std::exception&) {
+      bad(n, key, "carry or hold");
+    }
+  }
+  template <class T>
+  void convert(const YAML::Node& n, const std::string& key, std::vector<T>& out) {
+    if (!n.IsSequence()) bad(n, key, "a list");
+    std::vector<T> v(n.size());
+    for (size_t i = 0; i < n.size(); ++i) convert(n[i], key + "[" + std::to_string(i) + "]", v[i]);
+    out = std::move(v);
+  }
+
+  std::string source_;
+  std::set<std::string> overrides_;
+  std::vector<YAML::Node> stack_;
+  std::vector<std::set<std::string>> used_{1};
+  std::vector<std::string> prefix_;
+};
+
+// ---- writing ----
+
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& e) : e_(e) {}
+  template <class T>
+  void field(const char* key, const T& x) {
+    e_ << YAML::Key << key << YAML::Value;
+    put(x);
+  }
+  void section(const char* key, const std::function<void()>& body) {
+    e_ << YAML::Key << key << YAML::Value << YAML::BeginMap;
+    body();
+    e_ << YAML::EndMap;
+  }
+
+ private:
+  void put(double x) {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    e_ << s.str();
+  }
+  void put(int x) { e_ << x; }
+  void put(uint64_t x) { e_ << x; }
+  void put(bool x) { e_ << (x ? "true" : "false"); }
+  void put(const std::string& x) { e_ << YAML::DoubleQuoted << x; }
+  void put(curriculum::EstimatorKind x) { e_ << curriculum::estimator_name(x); }
+  void put(curriculum::UnsampledPolicy x) { e_ << curriculum::unsampled_name(x); }
+  void put(rl::LrSchedule x) { e_ << (x == rl::LrSchedule::Adaptive ? "adaptive" : "fixed"); }
+  template <class T>
+  void put(const std::vector<T>& v) {
+    e_ << YAML::Flow << YAML::BeginSeq;
+    for (const auto& x : v) put(x);
+    e_ << YAML::EndSeq;
+  }
+  YAML::Emitter& e_;
+};
+
+// "a.b.c=value" -> the node at a.b.c set to YAML::Load(value) (maps created on the way)
+std::string apply_override(YAML::Node& root, const std::string& ov) {
+  const size_t eq = ov.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("override '" + ov + "': expected key.path=value");
+  const std::string key = ov.substr(0, eq), text = ov.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("override '" + ov + "': bad value '" + text + "': " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(key);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw std::invalid_argument("override '" + ov + "': empty key component in '" + key + "'");
+    parts.push_back(p);
+  }
+  // walk with fresh node handles (yaml-cpp node assignment rebinds)
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next && !next.IsMap()) throw std::invalid_argument("override '" + ov + "': '" + parts[i] + "' is not a section");
+    if (!next) {
+      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[parts[i]];
+    }
+    chain.push_back(next);
+  }
+  chain.back()[parts.back()] = value;
+  return key;
+}
+
+}  // namespace
+
+TrainConfig parse_train_config(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": malformed YAML: " + e.what());
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw std::invalid_argument(source + ": the config must be a map of keys");
+  std::set<std::string> keys;
+  for (const auto& ov : overrides) keys.insert(apply_override(root, ov));
+  TrainConfig c;
+  Reader r(root, source, keys);
+  visit(r, c);
+  r.check_unknown();
+  validate(c);
+  return c;
+}
+
+TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("cannot read config file " + file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_train_config(ss.str(), file, overrides);
+}
+
+std::string to_yaml(const TrainConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  Writer w(e);
+  visit(w, const_cast<TrainConfig&>(c));
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+void validate(const TrainConfig& c) {
+  auto req = [](bool ok, const std::string& key, const std::string& value, const char* what) {
+    if (!ok) throw std::invalid_argument("config key '" + key + "' = " + value + ": " + what);
+  };
+  req(!c.experiment_name.empty() && c.experiment_name.find('/') == std::string::npos, "experiment_name",
+      "'" + c.experiment_name + "'", "must be a non-empty name without '/'");
+  req(c.run_name.find('/') == std::string::npos, "run_name", "'" + c.run_name + "'", "must not contain '/'");
+  req(c.num_envs >= 1, "num_envs", std::to_string(c.num_envs), "must be >= 1");
+  req(c.max_iterations >= 0, "max_iterations", std::to_string(c.max_iterations), "must be >= 0");
+  req(c.save_interval >= 1, "save_interval", std::to_string(c.save_interval), "must be >= 1");
+  req(c.num_threads >= 1, "num_threads", std::to_string(c.num_threads), "must be >= 1");
+  for (const auto& [name, a] : {std::pair{"vx", c.tasks.vx}, {"vy", c.tasks.vy}, {"wz", c.tasks.wz}}) {
+    req(std::isfinite(a.lo) && a.lo >= 0, std::string("tasks.") + name + ".lo", std::to_string(a.lo), "must be >= 0 (a |command| range)");
+    req(std::isfinite(a.hi) && a.hi >= a.lo, std::string("tasks.") + name + ".hi", std::to_string(a.hi), "must be >= lo");
+    req(a.cells >= 1, std::string("tasks.") + name + ".cells", std::to_string(a.cells), "must be >= 1");
+  }
+  req(!c.tasks.terrain.empty(), "tasks.terrain", "[]", "needs at least one terrain type");
+  for (const auto& t : c.tasks.terrain) {
+    try {
+      terrain::parse_terrain_type(t);
+    } catch (const std::exception& e) {
+      req(false, "tasks.terrain", "'" + t + "'", e.what());
+    }
+  }
+  req(c.tasks.terrain_level >= 0 && c.tasks.terrain_level < terrain::kNumLevels, "tasks.terrain_level",
+      std::to_string(c.tasks.terrain_level), "must be in 0..3");
+  rl::validate(c.env);
+  rl::validate(c.ppo);
+  curriculum::TaskSpace space(task_space_config(c.tasks));
+  curriculum::validate(c.curriculum, space);
+}
+
+curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t) {
+  curriculum::TaskSpaceConfig cfg;
+  for (const auto& [name, a] : {std::pair{"vx", t.vx}, {"vy", t.vy}, {"wz", t.wz}}) {
+    if (a.hi <= a.lo) continue;  // a constant |command|: not a dimension
+    curriculum::DimensionConfig d;
+    d.name = name;
+    d.kind = curriculum::DimKind::Continuous;
+    d.lo = a.lo;
+    d.hi = a.hi;
+    d.cells = a.cells;
+    cfg.dims.push_back(d);
+  }
+  if (t.terrain.size() > 1 || cfg.dims.empty()) {
+    curriculum::DimensionConfig d;
+    d.name = "terrain";
+    d.kind = curriculum::DimKind::Categorical;
+    d.options = t.terrain;
+    cfg.dims.push_back(d);
+  }
+  return cfg;
+}
+
+}  // namespace tools

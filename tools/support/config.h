@@ -1,0 +1,68 @@
+// The training config: one YAML file (a named task in rl/tasks/<name>.yaml, or a user's own), then
+// dotted command-line overrides (key.path=value), read into TrainConfig. Every field has a default
+// (the struct initializers); a key the struct does not have is an error naming the key and where it
+// came from (the file, or the override); a value of the wrong type names the key and the value.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "curriculum/curriculum.h"
+#include "rl/locomotion.h"
+#include "rl/ppo/config.h"
+
+namespace tools {
+
+// one command axis of the task space: |cmd| in [lo, hi] cut into `cells` tasks (a curriculum
+// dimension when cells > 1 or lo < hi; a constant range otherwise)
+struct CommandAxisConfig {
+  double lo = 0.0;
+  double hi = 0.0;
+  int cells = 1;
+};
+
+// the task space of the run (SPEC §5): command axes and the terrain
+struct TaskSpaceSpec {
+  CommandAxisConfig vx{0.0, 4.0, 8};
+  CommandAxisConfig vy;
+  CommandAxisConfig wz;
+  std::vector<std::string> terrain{"flat"};  // terrain type names (terrain/generators.h), a dimension when > 1
+  int terrain_level = 2;                     // level of the non-flat types, 0..3
+};
+
+struct TrainConfig {
+  std::string experiment_name = "flat";  // logs/<experiment_name>/...
+  std::string run_name;                  // suffix of the run folder (empty: none)
+  uint64_t seed = 1;
+  int num_envs = 4096;
+  int max_iterations = 300;
+  int save_interval = 50;     // checkpoint every this many iterations (and at the end)
+  int num_threads = 2;        // env stepping threads
+  rl::LocomotionConfig env;
+  TaskSpaceSpec tasks;
+  curriculum::CurriculumConfig curriculum;
+  rl::PpoConfig ppo;
+};
+
+// rl/tasks/ in the source tree, and the file of a named task (throws naming the task and the folder
+// when it has no file)
+std::string task_config_dir();
+std::string task_config_path(const std::string& task);
+
+// reads `file` over the defaults, then applies `overrides` ("a.b.c=value", value parsed as YAML).
+// Throws std::invalid_argument naming the file (or override), the key and the value.
+TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides = {});
+// the same from YAML text (source names the text in errors)
+TrainConfig parse_train_config(const std::string& yaml_text, const std::string& source,
+                               const std::vector<std::string>& overrides = {});
+
+// the resolved config as YAML (every field); parse_train_config(to_yaml(c)) == c
+std::string to_yaml(const TrainConfig& c);
+
+// checks ranges (num_envs >= 1, ...) and the PPO and task settings; throws naming key and value
+void validate(const TrainConfig& c);
+
+// the curriculum task space of the spec (continuous dims vx, vy, wz when they vary; terrain when > 1)
+curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t);
+
+}  // namespace tools

@@ -1,0 +1,342 @@
+// The training loop of `herd train`: rsl_rl's OnPolicyRunner over Herd's task, PPO and curriculum.
+#include "tools/support/train_loop.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <stdexcept>
+
+#include "robot/anymal_d.h"
+#include "rl/ppo/checkpoint.h"
+#include "terrain/generators.h"
+
+namespace fs = std::filesystem;
+
+namespace tools {
+
+// ---- task sources ----
+
+CurriculumTaskSource::CurriculumTaskSource(curriculum::Curriculum& cur, const TaskSpaceSpec& spec)
+    : cur_(&cur), spec_(spec) {}
+
+int CurriculumTaskSource::next_task(int) { return cur_->sample_task(); }
+
+rl::TaskInfo CurriculumTaskSource::task_info(int task) const {
+  const curriculum::TaskSpace& space = cur_->space();
+  if (task < 0 || task >= space.num_tasks())
+    throw std::out_of_range("task id " + std::to_string(task) + " outside 0.." + std::to_string(space.num_tasks() - 1));
+  rl::TaskInfo info;
+  const std::array<std::pair<const char*, CommandAxisConfig>, 3> axes = {
+      {{"vx", spec_.vx}, {"vy", spec_.vy}, {"wz", spec_.wz}}};
+  for (int a = 0; a < 3; ++a) {
+    const auto& [name, axis] = axes[a];
+    if (space.has_dim(name)) {
+      // the curriculum's interval (SC clips it to its current range)
+      const curriculum::Interval iv = cur_->command_interval(task, space.dim_index(name));
+      info.command[a] = {iv.a, iv.b, true};
+    } else {
+      info.command[a] = {axis.lo, axis.hi, true};
+    }
+  }
+  std::string type = spec_.terrain.front();
+  if (space.has_dim("terrain")) type = space.category_name(task, space.dim_index("terrain"));
+  info.terrain = terrain::normalize({terrain::parse_terrain_type(type), spec_.terrain_level});
+  return info;
+}
+
+std::vector<terrain::TerrainKey> CurriculumTaskSource::terrain_keys() const {
+  std::vector<terrain::TerrainKey> keys;
+  for (const auto& t : spec_.terrain) keys.push_back(terrain::normalize({terrain::parse_terrain_type(t), spec_.terrain_level}));
+  return keys;
+}
+
+FixedCommandSource::FixedCommandSource(const std::array<double, 3>& cmd, terrain::TerrainKey key) {
+  for (int a = 0; a < 3; ++a) info_.command[a] = {cmd[a], cmd[a], false};
+  info_.terrain = key;
+}
+
+rl::TaskInfo FixedCommandSource::task_info(int task) const {
+  if (task != 0) throw std::out_of_range("task id " + std::to_string(task) + ": the fixed command has task 0 only");
+  return info_;
+}
+
+// ---- the trainer ----
+
+Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {
+  validate(cfg_);
+  if (cfg_.curriculum.strategy == "plr")
+    throw std::invalid_argument("curriculum.strategy 'plr' needs each episode's mean |GAE|, which herd train does not collect yet");
+  curriculum::CurriculumConfig cc = cfg_.curriculum;
+  cc.seed = cfg_.seed * 1000003ULL + cfg_.curriculum.seed;  // --seed moves the task draws too
+  cur_ = std::make_unique<curriculum::Curriculum>(curriculum::TaskSpace(task_space_config(cfg_.tasks)), cc);
+  source_ = std::make_unique<CurriculumTaskSource>(*cur_, cfg_.tasks);
+  terrain_ = std::make_unique<terrain::TerrainSet>(terrain::LayoutParams{}, source_->terrain_keys(), cfg_.seed);
+  env_ = std::make_unique<rl::Locomotion>(cfg_.env, model_, *terrain_, cfg_.num_envs, cfg_.seed, *source_, cfg_.num_threads);
+  ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions());
+  ppo_->init(rng_);
+  env_->reset();
+}
+
+Trainer::~Trainer() = default;
+
+IterationStats Trainer::iterate() {
+  using clock = std::chrono::steady_clock;
+  IterationStats st;
+  const auto t0 = clock::now();
+  const int T = cfg_.ppo.num_steps_per_env;
+  std::array<double, rl::kNumRewardTerms> sums{};
+  for (int t = 0; t < T; ++t) {
+    const float* actions = ppo_->act(env_->observations(), nullptr, rng_);
+    env_->step(actions);
+    ppo_->process_env_step(env_->rewards(), env_->dones(), env_->time_outs());
+    for (const rl::EpisodeRecord& r : env_->finished()) {
+      cur_->add_episode(r.task, r.reward);
+      rew_buffer_.push_back(r.reward);
+      len_buffer_.push_back(r.length);
+      if (rew_buffer_.size() > 100) rew_buffer_.pop_front(), len_buffer_.pop_front();
+      for (int k = 0; k < rl::kNumRewardTerms; ++k) sums[k] += r.terms[k] / cfg_.env.episode_length_s;
+      st.episodes += 1;
+    }
+  }
+  ppo_->compute_returns(env_->observations());
+  const auto t1 = clock::now();
+  st.ppo = ppo_->update(rng_);
+  cur_->end_iteration();
+  const auto t2 = clock::now();
+  st.iteration = ppo_->iteration();
+  st.collection_s = std::chrono::duration<double>(t1 - t0).count();
+  st.learning_s = std::chrono::duration<double>(t2 - t1).count();
+  st.fps = double(T) * cfg_.num_envs / (st.collection_s + st.learning_s);
+  st.has_episodes = !rew_buffer_.empty();
+  for (size_t i = 0; i < rew_buffer_.size(); ++i) st.mean_reward += rew_buffer_[i], st.mean_episode_length += len_buffer_[i];
+  if (st.has_episodes) st.mean_reward /= rew_buffer_.size(), st.mean_episode_length /= len_buffer_.size();
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) st.episode_terms[k] = st.episodes ? sums[k] / st.episodes : 0.0;
+  return st;
+}
+
+namespace {
+
+// the user blob: length-prefixed sections (PPO RNG, curriculum, episode buffers, env)
+void put_section(std::string& out, const std::string& s) {
+  const uint64_t n = s.size();
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out += s;
+}
+std::string get_section(const std::string& blob, size_t& at, const std::string& file, const char* what) {
+  uint64_t n = 0;
+  if (at + sizeof n > blob.size()) throw std::runtime_error(file + ": checkpoint user blob truncated before " + what);
+  std::memcpy(&n, blob.data() + at, sizeof n);
+  at += sizeof n;
+  if (n > blob.size() - at) throw std::runtime_error(file + ": checkpoint user blob truncated in " + what);
+  std::string s = blob.substr(at, n);
+  at += n;
+  return s;
+}
+
+}  // namespace
+
+void Trainer::save(const std::string& path) const {
+  std::string blob = "HERDTRAIN1";
+  put_section(blob, rng_.state());
+  const std::vector<uint8_t> cs = cur_->save_state();
+  put_section(blob, std::string(cs.begin(), cs.end()));
+  std::string buf;
+  for (size_t i = 0; i < rew_buffer_.size(); ++i) {
+    const double p[2] = {rew_buffer_[i], len_buffer_[i]};
+    buf.append(reinterpret_cast<const char*>(p), sizeof p);
+  }
+  put_section(blob, buf);
+  put_section(blob, env_->save_state());
+  rl::save_checkpoint(path, *ppo_, blob);
+}
+
+void Trainer::load(const std::string& path) {
+  const std::string blob = rl::load_checkpoint(path, *ppo_);
+  if (blob.compare(0, 10, "HERDTRAIN1") != 0)
+    throw std::runtime_error(path + ": the checkpoint's user blob is not a herd train state");
+  size_t at = 10;
+  try {
+    rng_.set_state(get_section(blob, at, path, "the PPO RNG"));
+    const std::string cs = get_section(blob, at, path, "the curriculum");
+    cur_->load_state(std::vector<uint8_t>(cs.begin(), cs.end()));
+    const std::string buf = get_section(blob, at, path, "the episode buffers");
+    rew_buffer_.clear(), len_buffer_.clear();
+    for (size_t i = 0; i + 16 <= buf.size(); i += 16) {
+      double p[2];
+      std::memcpy(p, buf.data() + i, sizeof p);
+      rew_buffer_.push_back(p[0]), len_buffer_.push_back(p[1]);
+    }
+    env_->load_state(get_section(blob, at, path, "the env state"));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+// ---- runs ----
+
+std::vector<std::string> metric_tags() {
+  std::vector<std::string> t = {"Loss/value_function", "Loss/surrogate",    "Loss/entropy",
+                                "Loss/learning_rate",  "Policy/mean_noise_std", "Perf/total_fps",
+                                "Perf/collection time", "Perf/learning_time", "Train/mean_reward",
+                                "Train/mean_episode_length"};
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) t.push_back(std::string("Episode_Reward/") + rl::reward_term_name(k));
+  return t;
+}
+
+namespace {
+
+std::vector<std::optional<double>> metric_values(const IterationStats& s) {
+  std::vector<std::optional<double>> v = {s.ppo.value_loss, s.ppo.surrogate_loss, s.ppo.entropy,
+                                          s.ppo.learning_rate, s.ppo.mean_std, s.fps, s.collection_s, s.learning_s};
+  v.push_back(s.has_episodes ? std::optional(s.mean_reward) : std::nullopt);
+  v.push_back(s.has_episodes ? std::optional(s.mean_episode_length) : std::nullopt);
+  for (int k = 0; k < rl::kNumRewardTerms; ++k)
+    v.push_back(s.episodes ? std::optional(s.episode_terms[k]) : std::nullopt);
+  return v;
+}
+
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d_%H-%M-%S", &tm);
+  return buf;
+}
+
+std::string hms(double s) {
+  const long n = std::lround(std::max(0.0, s));
+  return fmt::format("{:02d}:{:02d}:{:02d}", n / 3600, (n / 60) % 60, n % 60);
+}
+
+// rsl_rl's per-iteration block, then a one-line progress bar
+void print_block(std::ostream& os, const IterationStats& s, int64_t last, double total_s, double eta_s,
+                 int64_t total_steps) {
+  const int w = 80, pad = 35;
+  auto line = [&](const std::string& k, const std::string& v) { os << fmt::format("{:>{}} {}\n", k + ":", pad, v); };
+  os << std::string(w, '#') << "\n";
+  const std::string title = fmt::format("Learning iteration {}/{}", s.iteration, last);
+  os << fmt::format("{:^{}}", title, w) << "\n\n";
+  line("Computation", fmt::format("{:.0f} steps/s (collection: {:.3f}s, learning {:.3f}s)", s.fps, s.collection_s, s.learning_s));
+  line("Value function loss", fmt::format("{:.4f}", s.ppo.value_loss));
+  line("Surrogate loss", fmt::format("{:.4f}", s.ppo.surrogate_loss));
+  line("Entropy", fmt::format("{:.4f}", s.ppo.entropy));
+  line("Learning rate", fmt::format("{:.6f}", s.ppo.learning_rate));
+  line("Mean action noise std", fmt::format("{:.2f}", s.ppo.mean_std));
+  if (s.has_episodes) {
+    line("Mean reward", fmt::format("{:.2f}", s.mean_reward));
+    line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));
+  }
+  if (s.episodes)
+    for (int k = 0; k < rl::kNumRewardTerms; ++k)
+      line(std::string("Mean episode ") + rl::reward_term_name(k), fmt::format("{:.4f}", s.episode_terms[k]));
+  os << std::string(w, '-') << "\n";
+  line("Total timesteps", std::to_string(total_steps));
+  line("Iteration time", fmt::format("{:.2f}s", s.collection_s + s.learning_s));
+  line("Total time", fmt::format("{:.2f}s", total_s));
+  line("ETA", fmt::format("{:.1f}s", eta_s));
+  const int bar = 40;
+  const double frac = last > 0 ? double(s.iteration) / double(last) : 1.0;
+  const int filled = int(std::lround(frac * bar));
+  os << fmt::format("[{}{}] {}/{} {:3.0f}% | {:.0f} steps/s | elapsed {} | ETA {}\n", std::string(filled, '#'),
+                    std::string(bar - filled, '.'), s.iteration, last, 100 * frac, s.fps, hms(total_s), hms(eta_s));
+  os.flush();
+}
+
+}  // namespace
+
+std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run) {
+  const fs::path exp = fs::path(logs_root) / experiment;
+  if (!load_run.empty() && load_run != "-1") {
+    const fs::path p = fs::path(load_run).is_absolute() ? fs::path(load_run) : exp / load_run;
+    if (!fs::is_directory(p)) throw std::invalid_argument("--load_run " + load_run + ": no run folder " + p.string());
+    return p.string();
+  }
+  if (!fs::is_directory(exp)) throw std::invalid_argument("no runs under " + exp.string());
+  std::vector<std::string> runs;
+  for (const auto& d : fs::directory_iterator(exp))
+    if (d.is_directory()) runs.push_back(d.path().filename().string());
+  if (runs.empty()) throw std::invalid_argument("no runs under " + exp.string());
+  std::sort(runs.begin(), runs.end());  // timestamps sort in time order
+  return (exp / runs.back()).string();
+}
+
+std::string find_checkpoint(const std::string& run_dir, int checkpoint) {
+  if (checkpoint >= 0) {
+    const fs::path p = fs::path(run_dir) / fmt::format("model_{}.ckpt", checkpoint);
+    if (!fs::exists(p)) throw std::invalid_argument("--checkpoint " + std::to_string(checkpoint) + ": no " + p.string());
+    return p.string();
+  }
+  const std::regex re("model_([0-9]+)\\.ckpt");
+  long best = -1;
+  for (const auto& f : fs::directory_iterator(run_dir)) {
+    std::smatch m;
+    const std::string name = f.path().filename().string();
+    if (std::regex_match(name, m, re)) best = std::max(best, std::stol(m[1]));
+  }
+  if (best < 0) throw std::invalid_argument("no model_<iteration>.ckpt in " + run_dir);
+  return (fs::path(run_dir) / fmt::format("model_{}.ckpt", best)).string();
+}
+
+std::string train(const TrainOptions& opt) {
+  const TrainConfig& cfg = opt.cfg;
+  // the checkpoint to resume, found before a new run folder exists
+  std::string resume_from;
+  if (opt.resume) resume_from = find_checkpoint(find_run(opt.logs_root, cfg.experiment_name, opt.load_run), opt.checkpoint);
+  Trainer tr(cfg);
+  if (opt.resume) tr.load(resume_from);
+
+  std::string name = timestamp();
+  if (!cfg.run_name.empty()) name += "_" + cfg.run_name;
+  fs::path dir = fs::path(opt.logs_root) / cfg.experiment_name / name;
+  for (int k = 1; fs::exists(dir); ++k) dir = fs::path(opt.logs_root) / cfg.experiment_name / (name + "_" + std::to_string(k));
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "config.yaml");
+    f << "# resolved config of this run (herd train)\n";
+    if (opt.resume) f << "# resumed from " << resume_from << "\n";
+    f << to_yaml(cfg);
+    if (!f) throw std::runtime_error("cannot write " + (dir / "config.yaml").string());
+  }
+  std::ofstream csv(dir / "metrics.csv"), jsonl(dir / "metrics.jsonl");
+  if (!csv || !jsonl) throw std::runtime_error("cannot write the metrics files in " + dir.string());
+  const std::vector<std::string> tags = metric_tags();
+  csv << "iteration";
+  for (const auto& t : tags) csv << "," << t;
+  csv << "\n";
+
+  const int64_t first = tr.iteration(), last = first + cfg.max_iterations;
+  const auto start = std::chrono::steady_clock::now();
+  int64_t steps = 0;
+  while (tr.iteration() < last) {
+    const IterationStats s = tr.iterate();
+    steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
+    const std::vector<std::optional<double>> vals = metric_values(s);
+    nlohmann::json j;
+    j["iteration"] = s.iteration;
+    csv << s.iteration;
+    for (size_t i = 0; i < tags.size(); ++i) {
+      csv << ",";
+      if (vals[i]) csv << fmt::format("{:.9g}", *vals[i]);
+      j[tags[i]] = vals[i] ? nlohmann::json(*vals[i]) : nlohmann::json(nullptr);
+    }
+    csv << "\n" << std::flush;
+    jsonl << j.dump() << "\n" << std::flush;
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = total / double(s.iteration - first) * double(last - s.iteration);
+    if (opt.out) print_block(*opt.out, s, last, total, eta, steps);
+    if (s.iteration % cfg.save_interval == 0 || s.iteration == last)
+      tr.save((dir / fmt::format("model_{}.ckpt", s.iteration)).string());
+  }
+  if (cfg.max_iterations == 0) tr.save((dir / fmt::format("model_{}.ckpt", tr.iteration())).string());
+  return dir.string();
+}
+
+}  // namespace tools

@@ -1,0 +1,116 @@
+// The training loop of `herd train` (rsl_rl's OnPolicyRunner.learn): the wiring of the locomotion
+// task, a curriculum over its task space and PPO, the run folder, metrics, checkpoints and resume.
+//
+//   for each iteration:  24 steps of act -> env.step -> process_env_step (collection)
+//                        compute_returns, update (learning); curriculum.end_iteration()
+//                        log (console block + progress bar, metrics.csv, metrics.jsonl);
+//                        every save_interval iterations: model_<it>.ckpt (atomic)
+// A checkpoint is the PPO checkpoint (rl/ppo/checkpoint.h) whose user blob holds the PPO RNG, the
+// curriculum state and the whole env state, so a resume continues exactly.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "curriculum/curriculum.h"
+#include "rl/locomotion.h"
+#include "rl/ppo/ppo.h"
+#include "sim/model.h"
+#include "terrain/layout.h"
+#include "tools/support/config.h"
+
+namespace tools {
+
+// the task source behind the env: a curriculum's task ids and command intervals; a task's terrain
+class CurriculumTaskSource : public rl::TaskSource {
+ public:
+  CurriculumTaskSource(curriculum::Curriculum& cur, const TaskSpaceSpec& spec);
+  int next_task(int env) override;
+  rl::TaskInfo task_info(int task) const override;
+  std::vector<terrain::TerrainKey> terrain_keys() const;
+
+ private:
+  curriculum::Curriculum* cur_;
+  TaskSpaceSpec spec_;
+};
+
+// a fixed task: one signed command (play)
+class FixedCommandSource : public rl::TaskSource {
+ public:
+  FixedCommandSource(const std::array<double, 3>& cmd, terrain::TerrainKey key);
+  int next_task(int) override { return 0; }
+  rl::TaskInfo task_info(int task) const override;
+
+ private:
+  rl::TaskInfo info_;
+};
+
+// what one iteration did (the metrics row)
+struct IterationStats {
+  int64_t iteration = 0;        // completed iterations after this one
+  rl::PpoStats ppo;
+  double collection_s = 0, learning_s = 0, fps = 0;
+  double mean_reward = 0, mean_episode_length = 0;  // over the last 100 finished episodes (rsl_rl)
+  bool has_episodes = false;
+  std::array<double, rl::kNumRewardTerms> episode_terms{};  // mean over this iteration's episodes / episode_length_s
+  int episodes = 0;              // finished in this iteration
+};
+
+// the model, terrain, curriculum, task and PPO of a config, built once
+class Trainer {
+ public:
+  explicit Trainer(const TrainConfig& cfg);
+  ~Trainer();
+
+  // one PPO iteration (collection + learning + curriculum step)
+  IterationStats iterate();
+  int64_t iteration() const { return ppo_->iteration(); }
+
+  // checkpoint = PPO + user blob (PPO RNG, curriculum state, env state)
+  void save(const std::string& path) const;
+  void load(const std::string& path);
+
+  const TrainConfig& config() const { return cfg_; }
+  rl::Ppo<float>& ppo() { return *ppo_; }
+  rl::Locomotion& env() { return *env_; }
+  curriculum::Curriculum& curriculum() { return *cur_; }
+
+ private:
+  TrainConfig cfg_;
+  sim::Model model_;
+  std::unique_ptr<terrain::TerrainSet> terrain_;
+  std::unique_ptr<curriculum::Curriculum> cur_;
+  std::unique_ptr<CurriculumTaskSource> source_;
+  std::unique_ptr<rl::Locomotion> env_;
+  std::unique_ptr<rl::Ppo<float>> ppo_;
+  rl::Rng rng_;
+  std::deque<double> rew_buffer_, len_buffer_;  // the last 100 episodes (rsl_rl's rewbuffer / lenbuffer)
+};
+
+// everything `herd train` takes
+struct TrainOptions {
+  TrainConfig cfg;
+  std::string logs_root = "logs";
+  bool resume = false;
+  std::string load_run;       // run folder name under logs/<experiment>/ ("" or "-1": the latest)
+  int checkpoint = -1;        // -1: the latest model_<it>.ckpt
+  std::ostream* out = nullptr;  // console (nullptr: none)
+};
+
+// the run folder; returns its path
+std::string train(const TrainOptions& opt);
+
+// logs/<experiment>/<run>/: the folder of load_run ("" or "-1": the newest), and its checkpoint file
+// (checkpoint -1: the highest iteration); throw naming what is missing
+std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run);
+std::string find_checkpoint(const std::string& run_dir, int checkpoint);
+
+// rsl_rl's tag names of a metrics row, in the CSV column order
+std::vector<std::string> metric_tags();
+
+}  // namespace tools
