@@ -231,6 +231,8 @@ double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
 
 void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) { impl_->phys.set_base_velocity(env, v); }
 
+void Locomotion::set_base_position(int env, const std::array<double, 3>& p) { impl_->phys.set_base_position(env, p); }
+
 void Locomotion::reset() {
   LocomotionImpl& I = *impl_;
   for (int e = 0; e < I.n; ++e) I.book[e].task = I.source->next_task(e);

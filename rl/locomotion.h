@@ -198,8 +198,9 @@ class Locomotion {
   // base height and joint state of env (play)
   double base_height(int env) const;
 
-  // sets one env's base velocity (world), for tests
+  // test hooks: one env's base velocity (world) and base position (world)
   void set_base_velocity(int env, const std::array<double, 3>& v_world);
+  void set_base_position(int env, const std::array<double, 3>& p_world);
 
   // every env's state, RNG and episode bookkeeping as bytes (a checkpoint's blob); load_state
   // throws std::runtime_error on a blob of another size or layout

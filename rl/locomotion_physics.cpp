@@ -153,6 +153,12 @@ void Physics::set_base_velocity(int e, const std::array<double, 3>& v) {
   impl_->mirror(e);
 }
 
+void Physics::set_base_position(int e, const std::array<double, 3>& p) {
+  sim::State<float>& s = impl_->state.at(e);
+  for (int i = 0; i < 3; ++i) s.q[i] = float(p[i]);
+  impl_->mirror(e);
+}
+
 void Physics::save(std::string& out) const {
   const PhysicsImpl& I = *impl_;
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };

@@ -51,6 +51,7 @@ class Physics {
   const sim::Heightfield* field(int e) const;
   void add_base_velocity(int e, double dvx, double dvy);
   void set_base_velocity(int e, const std::array<double, 3>& v);
+  void set_base_position(int e, const std::array<double, 3>& p);
 
   // appends every env's State and params; load reads them back from blob at `at` (advances it)
   void save(std::string& out) const;

@@ -67,6 +67,51 @@ rl::TaskInfo FixedCommandSource::task_info(int task) const {
   return info_;
 }
 
+EvalTaskSource::EvalTaskSource(const TaskSpaceSpec& spec, int envs_per_task)
+    : spec_(spec), space_(task_space_config(spec)), per_task_(envs_per_task) {
+  if (envs_per_task < 1) throw std::invalid_argument("episodes per task must be >= 1, not " + std::to_string(envs_per_task));
+}
+
+rl::TaskInfo EvalTaskSource::task_info(int task) const {
+  if (task < 0 || task >= space_.num_tasks())
+    throw std::out_of_range("task id " + std::to_string(task) + " outside 0.." + std::to_string(space_.num_tasks() - 1));
+  rl::TaskInfo info;
+  const std::array<std::pair<const char*, CommandAxisConfig>, 3> axes = {{{"vx", spec_.vx}, {"vy", spec_.vy}, {"wz", spec_.wz}}};
+  for (int a = 0; a < 3; ++a) {
+    const auto& [name, axis] = axes[a];
+    if (space_.has_dim(name)) {
+      const curriculum::Interval iv = space_.interval(task, space_.dim_index(name));
+      info.command[a] = {iv.a, iv.b, true};
+    } else {
+      info.command[a] = {axis.lo, axis.hi, true};
+    }
+  }
+  std::string type = spec_.terrain.front();
+  if (space_.has_dim("terrain")) type = space_.category_name(task, space_.dim_index("terrain"));
+  info.terrain = terrain::normalize({terrain::parse_terrain_type(type), spec_.terrain_level});
+  return info;
+}
+
+std::vector<terrain::TerrainKey> EvalTaskSource::terrain_keys() const {
+  std::vector<terrain::TerrainKey> keys;
+  for (const auto& t : spec_.terrain) keys.push_back(terrain::normalize({terrain::parse_terrain_type(t), spec_.terrain_level}));
+  return keys;
+}
+
+TrainConfig load_run_config(const std::string& run_dir) {
+  return load_train_config((fs::path(run_dir) / "config.yaml").string());
+}
+
+std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt) {
+  rl::PpoConfig pc = cfg.ppo;
+  // inference only: a minibatch of one env-step per env is enough storage
+  pc.num_steps_per_env = 1;
+  pc.num_mini_batches = 1;
+  auto ppo = std::make_unique<rl::Ppo<float>>(pc, num_envs, num_obs, 0, rl::kNumActions);
+  rl::load_checkpoint(ckpt, *ppo);
+  return ppo;
+}
+
 // ---- the trainer ----
 
 Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {

@@ -1,0 +1,174 @@
+// The batched locomotion task on Herd's simulator: commands, observations on a known state, time-out
+// vs termination flags, episode records, thread independence, and the saved state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rl/locomotion.h"
+#include "robot/anymal_d.h"
+
+namespace {
+
+// a fixed set of tasks with given |command| intervals on flat ground
+class Tasks : public rl::TaskSource {
+ public:
+  explicit Tasks(std::vector<rl::TaskInfo> t) : tasks_(std::move(t)) {}
+  int next_task(int env) override { return env % int(tasks_.size()); }
+  rl::TaskInfo task_info(int task) const override { return tasks_.at(task); }
+
+ private:
+  std::vector<rl::TaskInfo> tasks_;
+};
+
+rl::TaskInfo task(double vlo, double vhi, double wlo = 0, double whi = 0) {
+  rl::TaskInfo t;
+  t.command[0] = {vlo, vhi, true};
+  t.command[1] = {0, 0, true};
+  t.command[2] = {wlo, whi, true};
+  t.terrain = {terrain::TerrainType::Flat, 0};
+  return t;
+}
+
+struct World {
+  sim::Model model = robot::load_anymal_d();
+  terrain::TerrainSet terrain{terrain::LayoutParams{}, {{terrain::TerrainType::Flat, 0}}, 1};
+};
+
+World& world() {
+  static World w;
+  return w;
+}
+
+rl::LocomotionConfig quiet_config() {
+  rl::LocomotionConfig c;
+  c.noise.enabled = false;
+  c.randomization.push = false;
+  c.random_yaw = false;
+  return c;
+}
+
+TEST(Locomotion, CommandsInsideTheTaskIntervalWithBothSigns) {
+  Tasks src({task(0.5, 1.0), task(3.5, 4.0, 1.0, 1.5)});
+  rl::Locomotion env(quiet_config(), world().model, world().terrain, 200, 3, src);
+  env.reset();
+  int neg[2] = {0, 0}, pos[2] = {0, 0};
+  for (int e = 0; e < env.num_envs(); ++e) {
+    const float* o = env.observations() + e * env.num_obs();
+    const int t = env.task(e);
+    ASSERT_EQ(t, e % 2);
+    const rl::TaskInfo info = src.task_info(t);
+    EXPECT_GE(std::abs(o[9]), info.command[0].lo - 1e-6);
+    EXPECT_LE(std::abs(o[9]), info.command[0].hi + 1e-6);
+    EXPECT_EQ(o[10], 0.0f);
+    EXPECT_GE(std::abs(o[11]), info.command[2].lo - 1e-6);
+    EXPECT_LE(std::abs(o[11]), info.command[2].hi + 1e-6);
+    (o[9] < 0 ? neg : pos)[t] += 1;
+  }
+  for (int t = 0; t < 2; ++t) {
+    EXPECT_GT(neg[t], 20) << "task " << t;
+    EXPECT_GT(pos[t], 20) << "task " << t;
+  }
+}
+
+TEST(Locomotion, ObservationOfTheSpawnState) {
+  Tasks src({task(1.0, 1.0)});
+  rl::Locomotion env(quiet_config(), world().model, world().terrain, 2, 1, src);
+  ASSERT_EQ(env.num_obs(), 48);
+  env.reset();
+  const float* o = env.observations();
+  // at rest, upright, at the default pose, no previous action
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(o[i], 0.0f) << i;
+  EXPECT_NEAR(o[6], 0.0f, 1e-6);
+  EXPECT_NEAR(o[7], 0.0f, 1e-6);
+  EXPECT_NEAR(o[8], -1.0f, 1e-6);
+  EXPECT_EQ(std::abs(o[9]), 1.0f);
+  for (int i = 12; i < 48; ++i) EXPECT_NEAR(o[i], 0.0f, 1e-6) << i;
+  EXPECT_NEAR(env.base_height(0), robot::anymal_d_spawn_height, 1e-6);
+}
+
+TEST(Locomotion, TimeOutEndsTheEpisodeWithItsFlag) {
+  rl::LocomotionConfig c = quiet_config();
+  c.episode_length_s = 0.1;  // 5 policy steps
+  Tasks src({task(0.0, 0.0)});
+  rl::Locomotion env(c, world().model, world().terrain, 2, 1, src);
+  ASSERT_EQ(env.max_episode_length(), 5);
+  env.reset();
+  std::vector<float> a(12 * 2, 0.0f);
+  env.step(a.data());
+  EXPECT_FALSE(env.dones()[0]);
+  EXPECT_FALSE(env.time_outs()[0]);
+  EXPECT_TRUE(env.finished().empty());
+  for (int k = 2; k <= 5; ++k) {
+    env.step(a.data());
+    EXPECT_EQ(bool(env.dones()[0]), k == 5) << k;
+    EXPECT_EQ(bool(env.time_outs()[0]), k == 5) << k;
+  }
+  ASSERT_FALSE(env.finished().empty());
+  const rl::EpisodeRecord& r = env.finished()[0];
+  EXPECT_EQ(r.env, 0);
+  EXPECT_TRUE(r.time_out);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(r.length, 5);
+  double sum = 0;
+  for (double x : r.terms) sum += x;
+  EXPECT_DOUBLE_EQ(sum, r.reward);
+}
+
+std::vector<float> actions(int n, int k) {
+  std::vector<float> a(12 * n);
+  for (size_t i = 0; i < a.size(); ++i) a[i] = 0.3f * std::sin(0.7f * float(i) + 0.4f * float(k));
+  return a;
+}
+
+TEST(Locomotion, ResultsDoNotDependOnThreads) {
+  rl::LocomotionConfig c;  // noise, pushes, randomization on
+  Tasks src({task(0.0, 2.0)});
+  rl::Locomotion one(c, world().model, world().terrain, 8, 5, src, 1);
+  rl::Locomotion two(c, world().model, world().terrain, 8, 5, src, 2);
+  one.reset();
+  two.reset();
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<float> a = actions(8, k);
+    one.step(a.data());
+    two.step(a.data());
+  }
+  for (int i = 0; i < 8 * one.num_obs(); ++i) ASSERT_EQ(one.observations()[i], two.observations()[i]) << i;
+  for (int e = 0; e < 8; ++e) ASSERT_EQ(one.rewards()[e], two.rewards()[e]);
+}
+
+TEST(Locomotion, SavedStateContinuesExactly) {
+  rl::LocomotionConfig c;
+  c.episode_length_s = 0.2;  // resets happen within the test
+  Tasks src({task(0.0, 2.0)});
+  rl::Locomotion a(c, world().model, world().terrain, 4, 9, src);
+  rl::Locomotion b(c, world().model, world().terrain, 4, 1, src);  // another seed: overwritten by load
+  a.reset();
+  b.reset();
+  for (int k = 0; k < 7; ++k) a.step(actions(4, k).data());
+  b.load_state(a.save_state());
+  for (int k = 7; k < 20; ++k) {
+    const std::vector<float> act = actions(4, k);
+    a.step(act.data());
+    b.step(act.data());
+    for (int i = 0; i < 4 * a.num_obs(); ++i) ASSERT_EQ(a.observations()[i], b.observations()[i]) << k << " " << i;
+    for (int e = 0; e < 4; ++e) ASSERT_EQ(a.rewards()[e], b.rewards()[e]);
+  }
+  // another env count is refused
+  rl::Locomotion other(c, world().model, world().terrain, 3, 1, src);
+  EXPECT_THROW(other.load_state(a.save_state()), std::runtime_error);
+  EXPECT_THROW(b.load_state("garbage"), std::runtime_error);
+}
+
+TEST(Locomotion, HeightScanObservation) {
+  rl::LocomotionConfig c = quiet_config();
+  c.height_scan = true;
+  Tasks src({task(0.0, 0.0)});
+  rl::Locomotion env(c, world().model, world().terrain, 1, 1, src);
+  ASSERT_EQ(env.num_obs(), 323);
+  env.reset();
+  // flat ground at 0, base at 0.6: every value 0.6 - 0 - 0.5
+  for (int p = 0; p < 275; ++p) EXPECT_NEAR(env.observations()[48 + p], 0.1f, 1e-6) << p;
+}
+
+}  // namespace

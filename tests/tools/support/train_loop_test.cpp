@@ -1,0 +1,106 @@
+// The training loop: resume at iteration k equals an uninterrupted run to k + m; the run folder's
+// contents; find_run / find_checkpoint.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tools/support/train_loop.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// few envs, few steps, small networks
+tools::TrainConfig tiny() {
+  return tools::parse_train_config("", "tiny",
+                                   {"num_envs=4", "num_threads=1", "max_iterations=2", "save_interval=1",
+                                    "env.episode_length_s=0.3", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2",
+                                    "ppo.num_learning_epochs=2", "ppo.actor_hidden=[16,16]", "ppo.critic_hidden=[16,16]",
+                                    "curriculum.strategy=lp", "curriculum.stage_length=1"});
+}
+
+TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
+  const std::string ckpt = testing::TempDir() + "/herd_resume_k.ckpt";
+  tools::Trainer a(tiny());
+  for (int i = 0; i < 2; ++i) a.iterate();
+  a.save(ckpt);
+  for (int i = 0; i < 3; ++i) a.iterate();
+
+  tools::Trainer b(tiny());
+  b.load(ckpt);
+  EXPECT_EQ(b.iteration(), 2);
+  for (int i = 0; i < 3; ++i) b.iterate();
+  EXPECT_EQ(b.iteration(), 5);
+  const auto& pa = a.ppo().policy().params();
+  const auto& pb = b.ppo().policy().params();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (Eigen::Index i = 0; i < pa.size(); ++i) ASSERT_EQ(pa[i], pb[i]) << "parameter " << i;
+  EXPECT_EQ(a.ppo().learning_rate(), b.ppo().learning_rate());
+  EXPECT_EQ(a.curriculum().save_state(), b.curriculum().save_state());
+  EXPECT_EQ(a.env().save_state(), b.env().save_state());
+  // a run that differs (another seed) does differ: the comparison can fail
+  tools::TrainConfig other = tiny();
+  other.seed = 2;
+  tools::Trainer c(other);
+  for (int i = 0; i < 5; ++i) c.iterate();
+  EXPECT_NE(c.ppo().policy().params()[0], pa[0]);
+}
+
+TEST(TrainLoop, RunFolderContents) {
+  const std::string logs = testing::TempDir() + "/herd_logs_run_folder";
+  fs::remove_all(logs);
+  tools::TrainOptions opt;
+  opt.cfg = tiny();
+  opt.cfg.run_name = "tiny";
+  opt.logs_root = logs;
+  std::ostringstream console;
+  opt.out = &console;
+  const std::string dir = tools::train(opt);
+  EXPECT_EQ(fs::path(dir).parent_path(), fs::path(logs) / "flat");
+  EXPECT_NE(fs::path(dir).filename().string().find("_tiny"), std::string::npos);
+  for (const char* f : {"config.yaml", "metrics.csv", "metrics.jsonl", "model_1.ckpt", "model_2.ckpt"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "model_2.ckpt.tmp"));
+  // the resolved config reads back to the run's config
+  const tools::TrainConfig back = tools::load_run_config(dir);
+  EXPECT_EQ(tools::to_yaml(back), tools::to_yaml(opt.cfg));
+  // metrics: a header of rsl_rl tags and one row per iteration
+  std::ifstream csv(fs::path(dir) / "metrics.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("iteration,Loss/value_function,Loss/surrogate,Loss/entropy,Loss/learning_rate,", 0), 0u) << header;
+  EXPECT_NE(header.find("Perf/collection time"), std::string::npos);
+  EXPECT_NE(header.find("Episode_Reward/track_lin_vel_xy_exp"), std::string::npos);
+  int rows = 0;
+  while (std::getline(csv, row)) ++rows;
+  EXPECT_EQ(rows, 2);
+  std::ifstream jl(fs::path(dir) / "metrics.jsonl");
+  int lines = 0;
+  for (std::string l; std::getline(jl, l);) {
+    ++lines;
+    EXPECT_NE(l.find("\"Train/mean_reward\""), std::string::npos) << l;
+  }
+  EXPECT_EQ(lines, 2);
+  // the console block and the progress bar
+  const std::string out = console.str();
+  EXPECT_NE(out.find("Learning iteration 2/2"), std::string::npos) << out;
+  EXPECT_NE(out.find("steps/s (collection:"), std::string::npos);
+  EXPECT_NE(out.find("ETA"), std::string::npos);
+  // find_run / find_checkpoint pick the newest
+  EXPECT_EQ(tools::find_run(logs, "flat", ""), dir);
+  EXPECT_EQ(tools::find_checkpoint(dir, -1), (fs::path(dir) / "model_2.ckpt").string());
+  EXPECT_THROW(tools::find_checkpoint(dir, 7), std::invalid_argument);
+  EXPECT_THROW(tools::find_run(logs, "nope", ""), std::invalid_argument);
+  // resume: a new folder whose iterations continue at 3
+  opt.resume = true;
+  opt.checkpoint = 1;
+  opt.cfg.max_iterations = 1;
+  const std::string dir2 = tools::train(opt);
+  EXPECT_NE(dir2, dir);
+  EXPECT_TRUE(fs::exists(fs::path(dir2) / "model_2.ckpt"));
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// herd train: PPO on the locomotion task, as legged_gym's train.py (flag names kept).
+//   herd train --task flat [--num_envs N] [--max_iterations K] [--seed S]
+//              [--resume --load_run R --checkpoint C] [key.path=value ...]
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tools/command.h"
+#include "tools/support/config.h"
+#include "tools/support/train_loop.h"
+
+namespace {
+
+struct Options {
+  std::string task, config, load_run, logs = "logs", run_name;
+  int num_envs = -1, max_iterations = -1, checkpoint = -1;
+  long long seed = -1;
+  bool resume = false, quiet = false;
+  std::vector<std::string> overrides;
+};
+
+void run(const Options& o) {
+  if (o.task.empty() == o.config.empty()) throw std::invalid_argument("give exactly one of --task NAME or --config FILE");
+  std::vector<std::string> ov = o.overrides;
+  // legged_gym's flags are overrides of their keys, applied after the positional ones
+  if (o.num_envs >= 0) ov.push_back("num_envs=" + std::to_string(o.num_envs));
+  if (o.max_iterations >= 0) ov.push_back("max_iterations=" + std::to_string(o.max_iterations));
+  if (o.seed >= 0) ov.push_back("seed=" + std::to_string(o.seed));
+  if (!o.run_name.empty()) ov.push_back("run_name=" + o.run_name);
+  const std::string file = o.task.empty() ? o.config : tools::task_config_path(o.task);
+  tools::TrainOptions opt;
+  opt.cfg = tools::load_train_config(file, ov);
+  opt.logs_root = o.logs;
+  opt.resume = o.resume;
+  opt.load_run = o.load_run;
+  opt.checkpoint = o.checkpoint;
+  opt.out = o.quiet ? nullptr : &std::cout;
+  if (!o.resume && (!o.load_run.empty() || o.checkpoint >= 0))
+    throw std::invalid_argument("--load_run and --checkpoint need --resume");
+  const std::string dir = tools::train(opt);
+  std::cout << "run folder: " << dir << "\n";
+}
+
+const bool registered = tools::register_command("train", "train a locomotion policy with PPO (legged_gym's flags)", [](CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("--task", o->task, "named task config (rl/tasks/<name>.yaml)");
+  sub.add_option("--config", o->config, "a YAML config file of your own");
+  sub.add_option("--num_envs", o->num_envs, "number of parallel envs");
+  sub.add_option("--max_iterations", o->max_iterations, "PPO iterations to run");
+  sub.add_option("--seed", o->seed, "random seed");
+  sub.add_option("--run_name", o->run_name, "suffix of the run folder");
+  sub.add_flag("--resume", o->resume, "resume from a checkpoint (a new run folder, the iteration counter continues)");
+  sub.add_option("--load_run", o->load_run, "run folder under logs/<experiment>/ to resume (default: the newest)");
+  sub.add_option("--checkpoint", o->checkpoint, "iteration of model_<it>.ckpt to resume (default: the newest)");
+  sub.add_option("--logs", o->logs, "root of the run folders")->capture_default_str();
+  sub.add_flag("--quiet", o->quiet, "no per-iteration console output");
+  sub.add_option("overrides", o->overrides, "config overrides key.path=value");
+  sub.callback([o] { run(*o); });
+});
+
+}  // namespace
