@@ -197,9 +197,12 @@ TEST(StandMujoco, DISABLED_Rough) {
 
 // level 2 and 3 stairs, up and down: on the platform, and half on the first step edge (base over the
 // edge at 1.5 m: the platform is 3 m wide), straight and at 45 degrees across the corner
-// DISABLED: fails (measured 14:20 UTC): at the stairs_up level 2 edge (1.5, 0) Herd falls where
-// MuJoCo stands, and at (0, -1.5) Herd's state became non-finite (before RolloutEnvs::base_height
-// guarded non-finite positions, the heightfield query on NaN crashed the test). Reported to the lead.
+// DISABLED: 15 of the 16 drops agree (measured 14:42 UTC on main 563d0bd + this branch); at the
+// stairs_up level 2 edge (1.5, 0) Herd falls (base 0.13 m below the step top at 3 s, base contact)
+// where MuJoCo stands crouched (base 0.14 m above it). Both stand on every platform spawn; both fall
+// at every corner spawn and on level 3 edges; both stand at the stairs_down level 2 edge (1.5, 0).
+// With the solver's unmerged full sim::step (14:20 UTC) the drop at stairs_up level 2 (0, -1.5)
+// went non-finite; main's stages do not. Reported to the lead.
 TEST(StandMujoco, DISABLED_StairsStandOrFallAlike) {
   for (auto type : {terrain::TerrainType::StairsUp, terrain::TerrainType::StairsDown})
     for (int level : {2, 3}) {
