@@ -120,15 +120,21 @@ void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p
   template void stage_mass<S>(const Model&, const State<S>&, StepWorkspace<S>&);                           \
   template void stage_bias<S>(const Model&, const SimParams&, const State<S>&, StepWorkspace<S>&);         \
   template void stage_integrate<S>(const Model&, const SimParams&, State<S>&);                             \
-  template void stage_contacts<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,    \
-                                  StepWorkspace<S>&, CollisionWorkspace&);                                 \
-  template void step<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,             \
-                        const Params<S>&, State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S*); \
   template void step_given_contacts<S>(const Model&, const SimParams&, const Params<S>&, State<S>&,        \
                                        StepWorkspace<S>&, Drive, const S*);
 HERD_STEP_INSTANTIATE(double)
 HERD_STEP_INSTANTIATE(float)
 HERD_STEP_INSTANTIATE(Lane)
 #undef HERD_STEP_INSTANTIATE
+
+// the stages with detection: double and float (detect_contacts has no Lane instantiation yet)
+#define HERD_STEP_DETECT_INSTANTIATE(S)                                                                   \
+  template void stage_contacts<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&, \
+                                  StepWorkspace<S>&, CollisionWorkspace&);                                \
+  template void step<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,          \
+                        const Params<S>&, State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S*);
+HERD_STEP_DETECT_INSTANTIATE(double)
+HERD_STEP_DETECT_INSTANTIATE(float)
+#undef HERD_STEP_DETECT_INSTANTIATE
 
 }  // namespace sim
