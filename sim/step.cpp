@@ -120,10 +120,6 @@ void step_given_contacts(const Model& m, const SimParams& sp, const Params<S>& p
   template void stage_mass<S>(const Model&, const State<S>&, StepWorkspace<S>&);                           \
   template void stage_bias<S>(const Model&, const SimParams&, const State<S>&, StepWorkspace<S>&);         \
   template void stage_integrate<S>(const Model&, const SimParams&, State<S>&);                             \
-  template void stage_contacts<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,    \
-                                  StepWorkspace<S>&, CollisionWorkspace&);                                 \
-  template void step<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,             \
-                        const Params<S>&, State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S*); \
   template void step_given_contacts<S>(const Model&, const SimParams&, const Params<S>&, State<S>&,        \
                                        StepWorkspace<S>&, Drive, const S*);
 HERD_STEP_INSTANTIATE(double)
@@ -139,5 +135,15 @@ template void stage_bias<Lane>(const Model&, const SimParams&, const State<Lane>
 template void stage_integrate<Lane>(const Model&, const SimParams&, State<Lane>&);
 template void step_given_contacts<Lane>(const Model&, const SimParams&, const Params<Lane>&, State<Lane>&,
                                         StepWorkspace<Lane>&, Drive, const Lane*);
+
+// the stages with detection: double and float (detect_contacts has no Lane instantiation yet)
+#define HERD_STEP_DETECT_INSTANTIATE(S)                                                                   \
+  template void stage_contacts<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&, \
+                                  StepWorkspace<S>&, CollisionWorkspace&);                                \
+  template void step<S>(const Model&, const SimParams&, const ContactLayout&, const Heightfield&,          \
+                        const Params<S>&, State<S>&, StepWorkspace<S>&, CollisionWorkspace&, Drive, const S*);
+HERD_STEP_DETECT_INSTANTIATE(double)
+HERD_STEP_DETECT_INSTANTIATE(float)
+#undef HERD_STEP_DETECT_INSTANTIATE
 
 }  // namespace sim
