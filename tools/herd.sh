@@ -2,6 +2,7 @@
 # Herd's one entry point: installs what is missing (Debian 12), builds when sources changed, runs herd.
 #   tools/herd.sh <subcommand> [args]   run build/release/tools/herd <subcommand> [args]
 #   tools/herd.sh test [ctest args]     build and run the whole suite with ctest
+#   tools/herd.sh train [args]          the main job: herd train, --task flat unless a task or config is given
 # Environment: HERD_BUILD_DIR (default build/release), HERD_CMAKE_ARGS (extra configure flags).
 set -euo pipefail
 
@@ -50,6 +51,13 @@ case "$cmd" in
   test)
     cd "$build"
     exec ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 "$@"
+    ;;
+  train)
+    # the main job: with neither --task nor --config, train the default task (experiment A, flat)
+    case " $* " in
+      *" --task"*|*" --config"*) exec "$build/tools/herd" train "$@" ;;
+      *) exec "$build/tools/herd" train --task flat "$@" ;;
+    esac
     ;;
   *)
     exec "$build/tools/herd" "$cmd" "$@"
