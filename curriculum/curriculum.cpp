@@ -1,4 +1,5 @@
 #include "curriculum/curriculum.h"
+#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +10,6 @@
 namespace curriculum {
 
 namespace {
-
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
 
 // 64-bit FNV-1a, the blob's checksum
 std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {

@@ -1,4 +1,5 @@
 #include "curriculum/metrics.h"
+#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,14 +8,6 @@
 #include <string>
 
 namespace curriculum {
-
-namespace {
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-}  // namespace
 
 double percentage_error(double cmd, double actual, double d_min) {
   if (!std::isfinite(cmd) || !std::isfinite(actual))

@@ -1,4 +1,5 @@
 #include "curriculum/strategy.h"
+#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,14 +7,6 @@
 #include <stdexcept>
 
 namespace curriculum {
-
-namespace {
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-}  // namespace
 
 StrategyKind strategy_from_name(const std::string& name) {
   if (name == "lp") return StrategyKind::LpAcrl;

@@ -1,18 +1,11 @@
 #include "curriculum/task_stats.h"
+#include "curriculum/format.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 namespace curriculum {
-
-namespace {
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-}  // namespace
 
 EstimatorKind estimator_from_name(const std::string& name) {
   if (name == "mean") return EstimatorKind::Mean;
