@@ -31,6 +31,7 @@ struct EngineConfig {
   int decimation = 4;                  // physics steps per step() call (policy dt = decimation dt)
   int threads = 1;                     // sim::ThreadPool parts (>= 1)
   double foot_contact_threshold = 1.0; // N: a foot is in contact when its sphere slot force exceeds it
+  bool contacts = true;                // false: no detection and no contact solve (benchmarks)
   // scan pattern, points (x, y) in the base's yaw frame (m); empty: no scan
   std::vector<std::array<double, 2>> scan_points;
 };
