@@ -89,9 +89,9 @@ void fold_triangle(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& c, const V
 
 // the lane-specific step: first cell of the block along one axis and the corner heights of the
 // block, (cells + 1)^2 floats, row-major (x fastest)
+// (clamped in double before the conversion: a NaN coordinate gives block 0, +-inf the border)
 int block_start(double coord_min, double origin, double inv_res, int ncell, int cells) {
-  const int i = int(std::floor((coord_min - origin) * inv_res));
-  return std::clamp(i, 0, ncell - cells);
+  return int(hf_detail::clamp_index(std::floor((coord_min - origin) * inv_res), 0.0, double(ncell - cells)));
 }
 
 }  // namespace
@@ -110,10 +110,15 @@ int sphere_block_cells(double r, double margin, double res) {
 }
 
 template <class S>
-void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
+void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c_in, const S& r,
                                 const S& margin, Contact<S>& out) {
   const double res = hf.res();
   const double inv_res = 1.0 / res;
+  // beyond the grid the surface is the border continued: the contact of the centre clamped into
+  // the grid, shifted back (hf_detail::clamp keeps NaN)
+  const S cx = hf_detail::clamp(c_in.x, S(hf.origin_x()), S(hf.origin_x() + hf.size_x()));
+  const S cy = hf_detail::clamp(c_in.y, S(hf.origin_y()), S(hf.origin_y() + hf.size_y()));
+  const Vec3<S> c{cx, cy, c_in.z};
   // block of cells overlapping [c - r - margin, c + r + margin] in x and y (lane-specific: indices
   // and the gather of the corner heights)
   const int i0 = block_start(double(c.x - r - margin), hf.origin_x(), inv_res, hf.nx() - 1, cells);
@@ -145,8 +150,17 @@ void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>&
   const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
   out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
   out.depth = r - sign * dist;
-  out.p = {best.p.x + x0, best.p.y + y0, best.p.z + z0};
+  out.p = {best.p.x + x0 + (c_in.x - cx), best.p.y + y0 + (c_in.y - cy), best.p.z + z0};
   out.active = out.depth > -margin;
+}
+
+template <class S>
+S sphere_margin(const Model& m, const ContactParams& p, const Kinematics<S>& k, int g) {
+  // centre velocity in the body frame: v_lin + omega x r (Featherstone 2008, 2.2); |.| is frame-free
+  const Motion<S>& v = k.v[m.geom_body[g]];
+  const Vec3<S> r{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])};
+  const Vec3<S> vc = v.lin + cross(v.ang, r);
+  return min(S(p.margin) + S(p.speculative_time) * sqrt(dot(vc, vc)), S(p.max_margin));
 }
 
 template <class S>
@@ -181,11 +195,19 @@ Vec3<double> geom_aabb_half_extents(const Model& m, int g, const Mat3<double>& R
 }
 
 CollisionWorkspace::CollisionWorkspace(const Model& m, const ContactLayout& layout, const ContactParams& p, double res_)
-    : res(res_), margin(p.margin) {
+    : res(res_), margin(p.margin), max_margin(p.max_margin) {
   if (!(res_ > 0.0)) throw std::invalid_argument("CollisionWorkspace: resolution must be > 0, got " + std::to_string(res_));
+  if (!(p.margin >= 0.0) || !std::isfinite(p.margin))
+    throw std::invalid_argument("contact.margin must be a finite number >= 0, got " + std::to_string(p.margin));
+  if (!(p.max_margin >= p.margin) || !std::isfinite(p.max_margin))
+    throw std::invalid_argument("contact.max_margin must be finite and >= contact.margin (" + std::to_string(p.margin) +
+                                "), got " + std::to_string(p.max_margin));
+  if (!(p.speculative_time >= 0.0) || !std::isfinite(p.speculative_time))
+    throw std::invalid_argument("contact.speculative_time must be a finite number >= 0, got " +
+                                std::to_string(p.speculative_time));
   std::vector<bool> has_slot(m.ngeom, false);
   for (int g : layout.sphere_geoms) {
-    sphere_cells.push_back(sphere_block_cells(m.geom_size[g][0], p.margin, res_));
+    sphere_cells.push_back(sphere_block_cells(m.geom_size[g][0], p.max_margin, res_));
     has_slot[g] = true;
   }
   for (int g = 0; g < m.ngeom; ++g)
@@ -198,10 +220,11 @@ CollisionWorkspace::CollisionWorkspace(CollisionWorkspace&&) noexcept = default;
 CollisionWorkspace& CollisionWorkspace::operator=(CollisionWorkspace&&) noexcept = default;
 
 void check_workspace(const CollisionWorkspace& ws, const ContactParams& p, const Heightfield& hf) {
-  if (std::fabs(hf.res() - ws.res) > 1e-12 * ws.res || p.margin != ws.margin)
+  if (std::fabs(hf.res() - ws.res) > 1e-12 * ws.res || p.margin != ws.margin || p.max_margin != ws.max_margin)
     throw std::invalid_argument("detect_contacts: workspace built for res " + std::to_string(ws.res) + ", margin " +
-                                std::to_string(ws.margin) + ", called with res " + std::to_string(hf.res()) +
-                                ", margin " + std::to_string(p.margin));
+                                std::to_string(ws.margin) + ", max_margin " + std::to_string(ws.max_margin) +
+                                ", called with res " + std::to_string(hf.res()) + ", margin " +
+                                std::to_string(p.margin) + ", max_margin " + std::to_string(p.max_margin));
 }
 
 template <class S>
@@ -213,7 +236,7 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
   for (int s = 0; s < ns; ++s) {
     const int g = layout.sphere_geoms[s];
     const Pose<S> X = geom_pose(m, k, g);
-    sphere_heightfield_contact(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), S(p.margin), slots[s]);
+    sphere_heightfield_contact(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), sphere_margin(m, p, k, g), slots[s]);
     slots[s].body = m.geom_body[g];
     slots[s].geom = g;
   }
@@ -233,10 +256,10 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
     nfound += std::max(got, 0);
   }
   ws.body_found = nfound;
-  sort_deepest(f.found.data(), nfound);
+  const int kept = keep_body_slots(f.found.data(), nfound, layout.body_slots, f.keep_flag.data());
   for (int s = 0; s < layout.body_slots; ++s) {
     Contact<S>& out = slots[ns + s];
-    if (s < nfound) {
+    if (s < kept) {
       const Contact<double>& c = f.found[s];
       out.p = {S(c.p.x), S(c.p.y), S(c.p.z)};
       out.n = {S(c.n.x), S(c.n.y), S(c.n.z)};
@@ -258,6 +281,8 @@ template void sphere_heightfield_contact<double>(const Heightfield&, int, const 
                                                  const double&, Contact<double>&);
 template void sphere_heightfield_contact<float>(const Heightfield&, int, const Vec3<float>&, const float&,
                                                 const float&, Contact<float>&);
+template double sphere_margin<double>(const Model&, const ContactParams&, const Kinematics<double>&, int);
+template float sphere_margin<float>(const Model&, const ContactParams&, const Kinematics<float>&, int);
 template Pose<double> geom_pose<double>(const Model&, const Kinematics<double>&, int);
 template Pose<float> geom_pose<float>(const Model&, const Kinematics<float>&, int);
 template void detect_contacts<double>(const Model&, const ContactLayout&, const ContactParams&, CollisionWorkspace&,

@@ -12,12 +12,19 @@
 //     p     = the closest surface point (on a face, an edge or a vertex: stair edges included).
 //   Exact while the closest point lies within r + margin of c horizontally, i.e. for any contact
 //   with depth <= 2 r + margin.
+//   The margin is velocity-aware (ContactParams): margin_s = min(margin + speculative_time |v_c|,
+//   max_margin), |v_c| the speed of the centre from the body velocities in Kinematics::v (filled by
+//   forward_kinematics(m, k, q, v), as sim::step's kinematics stage does; a Kinematics whose v was
+//   never set holds zeros: margin_s = margin). The block is sized for max_margin.
+// - outside the grid the surface is the border's profile continued (Heightfield::height clamps):
+//   both paths compute the contact of a centre clamped horizontally into the grid and shift the
+//   contact point back by the same offset (exact for a shape wholly outside, so a robot that walks
+//   off a field sees the continued ground, not the grid's edge).
 // - body slots (boxes, cylinders): FCL 0.7 in double against a local patch of the field's triangles
 //   (sim/collision_fcl.h), after the O(1) height cull Heightfield::may_be_within(world AABB,
 //   margin). The shared slots receive the deepest merged contacts of all body geoms, deepest
 //   first (the merge rule: sim/collision_fcl.h).
-// Outside the grid both paths use the border cells (the field's own clamping): fields are sized so
-// that robots stay well inside (terrain/layout.h).
+// Fields are sized so that robots stay well inside (terrain/layout.h).
 #pragma once
 #include <memory>
 #include <vector>
@@ -36,7 +43,9 @@ int sphere_block_cells(double r, double margin, double res);
 
 // the sphere fast path: contact of the sphere (centre c, radius r) with the triangulated field,
 // from the cells x cells block of cells starting at the cell of c - (r + margin) (clamped into the
-// grid). Writes out.p, out.n, out.depth, out.active (= depth > -margin); leaves body and geom.
+// grid; c itself clamped horizontally into the grid, the point shifted back). Writes out.p, out.n,
+// out.depth, out.active (= depth > -margin); leaves body and geom. A NaN centre gives an inactive
+// slot. margin is the sphere's (velocity-aware) margin; cells must fit it (sphere_block_cells).
 template <class S>
 void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
                                 const S& margin, Contact<S>& out);
@@ -54,6 +63,7 @@ struct CollisionWorkspace {
 
   double res = 0.0;                  // field resolution the buffers were sized for, m
   double margin = 0.0;               // ContactParams::margin they were sized for, m
+  double max_margin = 0.0;           // ContactParams::max_margin (sizes the sphere blocks), m
   std::vector<int> sphere_cells;     // block cells of each sphere slot (layout.sphere_geoms order)
   std::vector<int> body_geoms;       // geoms of the body path: every geom without a sphere slot
   std::unique_ptr<FclWorkspace> fcl;  // FCL patches, shapes, requests and results
@@ -61,11 +71,12 @@ struct CollisionWorkspace {
   // counters of the last detect_contacts call (tests and benches)
   int culled = 0;      // body geoms the height cull rejected
   int fcl_calls = 0;   // body geoms handed to FCL
-  int body_found = 0;  // merged body contacts found before keeping the deepest body_slots
+  int body_found = 0;  // merged body contacts found before keeping body_slots of them
 };
 
 // the detection stage: sphere slots by the fast path (in S), body slots by FCL (in double, then
-// converted to S), deepest first, the rest of the slots cleared (active false, body/geom -1).
+// converted to S) by the priority rule (keep_body_slots: the base's contact always kept), deepest
+// first, the rest of the slots cleared (active false, body/geom -1).
 // k holds the body poses (forward_kinematics), slots has layout.nslot entries. The field's
 // resolution and p.margin must be the ones ws was built for (std::invalid_argument otherwise).
 // Herd's code allocates nothing after set-up; FCL does, inside fcl::collide, for the body geoms
@@ -75,6 +86,11 @@ template <class S>
 void detect_contacts(const Model& m, const ContactLayout& layout, const ContactParams& p,
                      CollisionWorkspace& ws, const Kinematics<S>& k, const Heightfield& hf,
                      Contact<S>* slots);
+
+// the velocity-aware margin of sphere geom g (see the top of this file):
+// min(margin + speculative_time |v_centre|, max_margin), the centre's velocity from k.v
+template <class S>
+S sphere_margin(const Model& m, const ContactParams& p, const Kinematics<S>& k, int g);
 
 // world pose of geom g: X_world[geom_body[g]] * (geom_rot, geom_pos)
 template <class S>

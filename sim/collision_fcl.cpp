@@ -38,8 +38,9 @@ fcl::Transform3d to_fcl(const Pose<double>& X) {
 }
 
 // first patch cell along one axis: the cell of lo, clamped so that the patch stays in the grid
+// (clamped in double before the conversion: NaN gives 0, +-inf the border)
 int patch_start(double lo, double origin, double res, int ncell, int cells) {
-  return std::clamp(int(std::floor((lo - origin) / res)), 0, ncell - cells);
+  return int(hf_detail::clamp_index(std::floor((lo - origin) / res), 0.0, double(ncell - cells)));
 }
 
 // keep the candidates that are not a shallower copy of a kept one (the merge rule), in place
@@ -104,6 +105,45 @@ void sort_deepest(Contact<double>* c, int n) {
   }
 }
 
+int keep_body_slots(Contact<double>* c, int n, int slots, char* flag) {
+  sort_deepest(c, n);
+  if (n <= slots) return n;
+  std::fill(flag, flag + n, char(0));
+  int kept = 0;
+  // 1. the base's deepest
+  for (int i = 0; i < n; ++i)
+    if (c[i].body == 0) {
+      flag[i] = 1;
+      ++kept;
+      break;
+    }
+  // 2. every other body's deepest, in depth order (c is sorted)
+  for (int i = 0; i < n && kept < slots; ++i) {
+    if (c[i].body == 0) continue;
+    bool first = true;
+    for (int j = 0; j < i && first; ++j) first = c[j].body != c[i].body;
+    if (first) {
+      flag[i] = 1;
+      ++kept;
+    }
+  }
+  // 3. the rest, deepest first
+  for (int i = 0; i < n && kept < slots; ++i)
+    if (!flag[i]) {
+      flag[i] = 1;
+      ++kept;
+    }
+  // the kept ones to the front in their (deepest first) order: a stable partition by rotation
+  int out = 0;
+  for (int i = 0; i < n; ++i)
+    if (flag[i]) {
+      const Contact<double> x = c[i];
+      for (int j = i; j > out; --j) c[j] = c[j - 1];
+      c[out++] = x;
+    }
+  return kept;
+}
+
 FclWorkspace::FclWorkspace(const Model& m, const ContactParams& p, double res) : geom(m.ngeom) {
   std::size_t max_tris = 0;
   for (int g = 0; g < m.ngeom; ++g) {
@@ -121,7 +161,9 @@ FclWorkspace::FclWorkspace(const Model& m, const ContactParams& p, double res) :
         break;
     }
     // the AABB grown by the margin spans at most 2 (radius + margin): ceil(that / res) + 1 cells
-    gp.cells = int(std::ceil(2.0 * (bounding_radius(m, g) + p.margin) / res - 1e-12)) + 1;
+    // (a sphere's margin reaches max_margin: sim/collision.h)
+    const double mg = m.geom_type[g] == GeomType::Sphere ? std::max(p.margin, p.max_margin) : p.margin;
+    gp.cells = int(std::ceil(2.0 * (bounding_radius(m, g) + mg) / res - 1e-12)) + 1;
     const int k = gp.cells, nv = k + 1;
     gp.verts.resize(std::size_t(nv) * nv);
     for (int b = 0; b < nv; ++b)
@@ -151,13 +193,22 @@ FclWorkspace::FclWorkspace(const Model& m, const ContactParams& p, double res) :
   fallback_tri.resize(max_tris);
   tri_features.resize(max_tris);
   found.resize(std::size_t(m.ngeom) * kMaxGeomContacts);
+  keep_flag.resize(found.size());
   dreq.enable_nearest_points = true;
   dreq.enable_signed_distance = true;
 }
 
-int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, int g, const Pose<double>& X,
-                      const Heightfield& hf, bool cull, Contact<double>* out, int max_out) {
-  const double margin = p.margin, res = hf.res();
+int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, int g, const Pose<double>& X_in,
+                      const Heightfield& hf, bool cull, Contact<double>* out, int max_out, double sphere_margin) {
+  const bool sphere = m.geom_type[g] == GeomType::Sphere;
+  const double margin = sphere && sphere_margin >= 0.0 ? std::min(sphere_margin, p.max_margin) : p.margin;
+  const double res = hf.res();
+  // beyond the grid: the geom clamped horizontally into it (the border continued), contacts
+  // shifted back at the end (hf_detail::clamp keeps NaN)
+  Pose<double> X = X_in;
+  X.p.x = hf_detail::clamp(X_in.p.x, hf.origin_x(), hf.origin_x() + hf.size_x());
+  X.p.y = hf_detail::clamp(X_in.p.y, hf.origin_y(), hf.origin_y() + hf.size_y());
+  const Vec3<double> shift{X_in.p.x - X.p.x, X_in.p.y - X.p.y, 0.0};
   // the cull: can the world AABB come within the margin of the ground?
   const Vec3<double> e = geom_aabb_half_extents(m, g, X.R);
   if (cull && !hf.may_be_within(X.p.x - e.x, X.p.y - e.y, X.p.x + e.x, X.p.y + e.y, X.p.z - e.z, margin)) return -1;
@@ -210,6 +261,7 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     ct.geom = g;
     ct.active = true;
     if (!(ct.depth > -margin) || max_out < 1) return 0;
+    ct.p = ct.p + shift;
     out[0] = ct;
     return 1;
   }
@@ -305,7 +357,10 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     if (!covered) ws.cand[n++] = ws.fallback[f];
   }
   const int kept = merge(ws.cand.data(), n, kMergeDistance, std::min(kMaxGeomContacts, max_out));
-  std::copy(ws.cand.data(), ws.cand.data() + kept, out);
+  for (int i = 0; i < kept; ++i) {
+    out[i] = ws.cand[i];
+    out[i].p = out[i].p + shift;
+  }
   return kept;
 }
 
@@ -317,7 +372,7 @@ void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const Cont
   for (int s = 0; s < ns; ++s) {
     const int g = layout.sphere_geoms[s];
     Contact<double>& out = slots[s];
-    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, &out, 1);
+    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, &out, 1, sphere_margin(m, p, k, g));
     if (got < 1) {
       out = Contact<double>{};
       out.n = {0.0, 0.0, 1.0};
@@ -335,10 +390,10 @@ void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const Cont
                                       int(f.found.size()) - nfound);
     nfound += std::max(got, 0);
   }
-  sort_deepest(f.found.data(), nfound);
+  const int kept = keep_body_slots(f.found.data(), nfound, layout.body_slots, f.keep_flag.data());
   for (int s = 0; s < layout.body_slots; ++s) {
     Contact<double>& out = slots[ns + s];
-    if (s < nfound) {
+    if (s < kept) {
       out = f.found[s];
     } else {
       out = Contact<double>{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, 0.0, -1, -1, false};

@@ -76,6 +76,7 @@ struct FclWorkspace {
   std::vector<int> fallback_tri;              // their triangles
   std::vector<char> tri_features;             // triangle gave feature-point contacts
   std::vector<Contact<double>> found;         // merged contacts of one detection call
+  std::vector<char> keep_flag;                // scratch of keep_body_slots (found.size())
   std::vector<std::shared_ptr<std::vector<fcl::Vector3d>>> prism_verts;  // 6 per prism (max triangles)
   std::vector<std::unique_ptr<fcl::Convexd>> prisms;                     // the prisms over them
   fcl::CollisionRequestd creq;  // one contact, GST_INDEP (FCL's GJK + EPA)
@@ -86,15 +87,28 @@ struct FclWorkspace {
 
 // FCL contacts of geom g at pose X (world <- geom) against hf, merged (rule above), deepest first;
 // writes at most max_out to out. Returns the count, or -1 when the cull rejected the geom
-// (cull = false skips the cull: the tests' reference). A sphere yields at most one contact.
+// (cull = false skips the cull: the tests' reference). A sphere yields at most one contact, with
+// the margin sphere_margin (its velocity-aware margin, <= p.max_margin; < 0: p.margin). Outside
+// the grid the geom is clamped horizontally into it and its contacts shifted back (sim/collision.h).
 int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, int g, const Pose<double>& X,
-                      const Heightfield& hf, bool cull, Contact<double>* out, int max_out);
+                      const Heightfield& hf, bool cull, Contact<double>* out, int max_out,
+                      double sphere_margin = -1.0);
 
 // sorts contacts deepest first, stable, without allocating (n is small)
 void sort_deepest(Contact<double>* c, int n);
 
+// the shared body slots' priority rule: of the n merged contacts of all body geoms, keeps
+// min(n, slots) in c[0, kept), deepest first, chosen in this order:
+//   1. the deepest contact of the base (body 0: the task's termination reads it),
+//   2. the deepest contact of every other touching body, deeper bodies first (rewards read
+//      thigh and shank contacts per body),
+//   3. the remaining contacts, deepest first.
+// flag is scratch of n entries. Returns the kept count.
+int keep_body_slots(Contact<double>* c, int n, int slots, char* flag);
+
 // the FCL-only detection (oracle and benchmark baseline): as detect_contacts, but the sphere slots
-// too come from fcl_geom_contacts; cull = false hands every geom to the narrow phase
+// too come from fcl_geom_contacts (with the same velocity-aware margin, from k.v); cull = false
+// hands every geom to the narrow phase
 void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
                          const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots,
                          bool cull = true);

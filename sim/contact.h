@@ -3,7 +3,8 @@
 // Slots: every sphere geom of the Model (ANYmal D: the four feet) owns one slot, filled by the
 // sphere-vs-heightfield fast path; the other primitives (boxes, cylinders of the base, thighs,
 // shanks) share `body_slots` slots, filled by FCL for the shapes that survive the height cull
-// (deepest first). The count is fixed per Model so that a SIMD lane type (one lane = one env) can
+// (the base's deepest first, then each body's deepest, then the deepest of the rest: keep_body_slots
+// in sim/collision_fcl.h). The count is fixed per Model so that a SIMD lane type (one lane = one env) can
 // hold every env's contacts in the same layout.
 #pragma once
 #include <vector>
@@ -17,6 +18,12 @@ namespace sim {
 // detection settings (part of the simulation config)
 struct ContactParams {
   double margin = 0.01;  // m: contacts are generated while the gap is below this (speculative)
+  // velocity-aware speculative margin of the sphere slots (feet): a sphere whose centre moves at
+  // speed |v| gets the margin min(margin + speculative_time |v|, max_margin), so a foot that can
+  // reach the ground within a step already has its (speculative) contact; max_margin sizes the fast
+  // path's block of cells (sim/collision.h)
+  double speculative_time = 0.01;  // s (two 5 ms steps: the speed also changes within a step)
+  double max_margin = 0.05;        // m, >= margin
   int body_slots = 8;    // slots shared by the non-sphere primitives, per env
 };
 

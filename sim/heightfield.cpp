@@ -98,19 +98,18 @@ void Heightfield::build_pyramid() {
   }
 }
 
+// NaN goes to cell 0 (hf_detail::clamp_index), +-inf to the border cells
 int Heightfield::cell_x(double x) const {
-  const double f = std::floor((x - ox_) * inv_res_);
-  return int(std::clamp(f, 0.0, double(nx_ - 2)));
+  return int(hf_detail::clamp_index(std::floor((x - ox_) * inv_res_), 0.0, double(nx_ - 2)));
 }
 
 int Heightfield::cell_y(double y) const {
-  const double f = std::floor((y - oy_) * inv_res_);
-  return int(std::clamp(f, 0.0, double(ny_ - 2)));
+  return int(hf_detail::clamp_index(std::floor((y - oy_) * inv_res_), 0.0, double(ny_ - 2)));
 }
 
 Heightfield::CellRange Heightfield::cells_in_box(double x0, double y0, double x1, double y1) const {
-  return {cell_x(std::min(x0, x1)), cell_y(std::min(y0, y1)), cell_x(std::max(x0, x1)),
-          cell_y(std::max(y0, y1))};
+  const int ia = cell_x(x0), ib = cell_x(x1), ja = cell_y(y0), jb = cell_y(y1);
+  return {std::min(ia, ib), std::min(ja, jb), std::max(ia, ib), std::max(ja, jb)};
 }
 
 // the cell span s fits in blocks of 2^k > s cells, so the box meets at most 2 x 2 blocks

@@ -11,6 +11,10 @@
 // mj_ray on an hfield agrees; see tests/terrain/mjcf_hfield_test.cpp), so a field exported
 // with terrain/mjcf_hfield.h is the same surface in MuJoCo. Bilinear interpolation is NOT used.
 // Outside the grid the surface continues as its border values (coordinates are clamped).
+// A NaN coordinate (a diverged env) is defined too: it reads cell 0 along that axis (never out of
+// range), height() is NaN, the gradient along a NaN axis is 0 (as outside the grid), so normal()
+// stays a finite unit vector; height_range() and
+// cells_in_box() treat it as cell 0, and may_be_within() with a NaN argument is false.
 //
 // Layout: row-major, x fastest (row j = one y), as MuJoCo's hfield_data (row = y, column = x).
 // Heights are float (SPEC 3: 0.005 m vertical resolution or float).
@@ -41,6 +45,8 @@ inline float min(float a, float b) { return std::min(a, b); }
 inline double max(double a, double b) { return std::max(a, b); }
 inline float max(float a, float b) { return std::max(a, b); }
 template <class S> S clamp(S x, S lo, S hi) { return min(max(x, lo), hi); }
+// clamp that sends NaN to lo (std::max(lo, NaN) is lo): cell indices are always in range
+template <class S> S clamp_index(S x, S lo, S hi) { return max(lo, min(x, hi)); }
 }  // namespace hf_detail
 
 // conservative height interval of the surface over an x-y box
@@ -97,7 +103,8 @@ class Heightfield {
   // can a shape whose x-y footprint is [x0, x1] x [y0, y1] and whose lowest point is z_low come
   // within distance d of the ground? false is exact (no surface point within d); true is a maybe
   bool may_be_within(double x0, double y0, double x1, double y1, double z_low, double d) const {
-    return z_low - d <= height_range(x0 - d, y0 - d, x1 + d, y1 + d).hi;
+    return z_low - d <= height_range(x0 - d, y0 - d, x1 + d, y1 + d).hi && x0 == x0 && y0 == y0 && x1 == x1 &&
+           y1 == y1;
   }
 
   // pyramid levels (level 1 = blocks of 2x2 cells); for tests and tools
@@ -127,8 +134,8 @@ void Heightfield::locate(S x, S y, int& i, int& j, S& u, S& v, S& inside_x, S& i
   using hf_detail::floor;
   const S fx = (x - S(ox_)) * S(inv_res_);
   const S fy = (y - S(oy_)) * S(inv_res_);
-  const S cx = clamp(floor(fx), S(0), S(nx_ - 2));
-  const S cy = clamp(floor(fy), S(0), S(ny_ - 2));
+  const S cx = hf_detail::clamp_index(floor(fx), S(0), S(nx_ - 2));
+  const S cy = hf_detail::clamp_index(floor(fy), S(0), S(ny_ - 2));
   i = int(cx);
   j = int(cy);
   u = clamp(fx - cx, S(0), S(1));

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -80,17 +81,20 @@ Tally compare_with_fcl(const Heightfield& hf, int n, std::uint64_t seed, const s
   const sim::Model m = sphere_model(kR);
   sim::ContactParams p;
   sim::FclWorkspace fw(m, p, hf.res());
-  const int cells = sim::sphere_block_cells(kR, p.margin, hf.res());
+  const int cells = sim::sphere_block_cells(kR, p.max_margin, hf.res());
   std::mt19937_64 rng(seed);
+  // the velocity-aware margin: every value from margin to max_margin
+  std::uniform_real_distribution<double> um(p.margin, p.max_margin);
   Tally t;
   int failures = 0;
   for (int i = 0; i < n && failures < 5; ++i) {
-    const Vec3<double> c = random_centre(hf, rng, i % 3, p.margin);
+    const double margin = i % 2 ? p.margin : um(rng);
+    const Vec3<double> c = random_centre(hf, rng, i % 3, margin);
     Contact<double> fast;
-    sim::sphere_heightfield_contact(hf, cells, c, kR, p.margin, fast);
+    sim::sphere_heightfield_contact(hf, cells, c, kR, margin, fast);
     Contact<double> ref;
     sim::Pose<double> X{sim::identity3<double>(), c};
-    const int got = sim::fcl_geom_contacts(m, p, fw, 0, X, hf, false, &ref, 1);
+    const int got = sim::fcl_geom_contacts(m, p, fw, 0, X, hf, false, &ref, 1, margin);
     const bool ok_active = fast.active == (got == 1);
     bool ok = ok_active;
     if (ok && got == 1) {
@@ -327,4 +331,166 @@ TEST(DetectContacts, RejectsAWorkspaceOfAnotherResolution) {
   EXPECT_THROW(sim::CollisionWorkspace(a.m, a.layout, a.p, 0.0), std::invalid_argument);
 }
 
+
+// the shared body slots' priority rule on made-up contacts: the base's (shallowest of all) is kept
+// when deeper leg contacts fill the slots, then each body's deepest, then the deepest of the rest
+TEST(KeepBodySlots, BaseFirstThenEachBody) {
+  std::vector<Contact<double>> c;
+  auto add = [&](int body, double depth) { c.push_back(Contact<double>{{0, 0, 0}, {0, 0, 1}, depth, body, 0, true}); };
+  for (int i = 0; i < 10; ++i) add(3, 0.05 + 0.001 * i);  // one shank: 10 deep contacts
+  add(2, 0.002);                                         // its thigh, shallow
+  add(0, 0.001);                                         // the base, shallowest
+  std::vector<char> flag(c.size());
+  const int kept = sim::keep_body_slots(c.data(), int(c.size()), 8, flag.data());
+  ASSERT_EQ(kept, 8);
+  int base = 0, thigh = 0, shank = 0;
+  for (int i = 0; i < kept; ++i) {
+    base += c[i].body == 0;
+    thigh += c[i].body == 2;
+    shank += c[i].body == 3;
+    if (i > 0) {
+      EXPECT_GE(c[i - 1].depth, c[i].depth) << "kept slots are deepest first";
+    }
+  }
+  EXPECT_EQ(base, 1);
+  EXPECT_EQ(thigh, 1);
+  EXPECT_EQ(shank, 6);
+  EXPECT_NEAR(c[0].depth, 0.059, 1e-12);  // the deepest shank contacts are the ones kept
+  EXPECT_EQ(c[7].body, 0);
+  // fewer contacts than slots: all kept, deepest first
+  std::vector<Contact<double>> few(c.end() - 3, c.end());
+  EXPECT_EQ(sim::keep_body_slots(few.data(), 3, 8, flag.data()), 3);
+}
+
+// ANYmal D with its base 1 mm into flat ground and its legs (default pose) deep in it: the legs'
+// contacts are far deeper and more than the 8 body slots, yet the base keeps a slot (the task's
+// termination reads it), as does every touching leg body; the FCL-only path follows the same rule
+TEST(DetectContacts, BaseKeepsASlotWhenLegsFillThem) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Flat, 0);
+  a.q[2] = 1.0;
+  sim::Kinematics<double> k(a.m);
+  sim::forward_kinematics(a.m, k, a.q.data());
+  double lo = 1e9;
+  for (int g = 0; g < a.m.ngeom; ++g)
+    if (a.m.geom_body[g] == 0) {
+      const sim::Pose<double> X = sim::geom_pose(a.m, k, g);
+      lo = std::min(lo, X.p.z - sim::geom_aabb_half_extents(a.m, g, X.R).z);
+    }
+  a.q[2] = 1.0 - lo - 0.001;
+  sim::forward_kinematics(a.m, k, a.q.data());
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  std::vector<Contact<double>> slots(a.layout.nslot), ref(a.layout.nslot);
+  sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
+  sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
+  ASSERT_GT(ws.body_found, a.layout.body_slots) << "the legs must overfill the body slots";
+  for (const auto* out : {&slots, &ref}) {
+    int base = 0;
+    std::vector<int> bodies;
+    double shallowest_leg = 1e9;
+    for (int s = 4; s < a.layout.nslot; ++s) {
+      const Contact<double>& c = (*out)[s];
+      ASSERT_TRUE(c.active) << s;
+      if (c.body == 0) {
+        ++base;
+        EXPECT_NEAR(c.depth, 0.001, 1e-6);
+      } else {
+        shallowest_leg = std::min(shallowest_leg, c.depth);
+      }
+      if (std::find(bodies.begin(), bodies.end(), c.body) == bodies.end()) bodies.push_back(c.body);
+    }
+    EXPECT_EQ(base, 1);
+    EXPECT_GT(shallowest_leg, 0.01) << "without the rule the base's 1 mm would be cut";
+    // the 8 leg bodies (thighs, shanks) all touch: base + 7 of them fill the 8 slots
+    EXPECT_EQ(int(bodies.size()), a.layout.body_slots);
+  }
+}
+
+// a diverged env (NaN pose) gets inactive slots, no crash, no FCL call on garbage
+TEST(DetectContacts, NanPoseGivesNoContacts) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Rough, 3);
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  std::vector<Contact<float>> slots(a.layout.nslot);
+  sim::Kinematics<float> k(a.m);
+  for (int which : {0, 1, 2, 3, 7}) {
+    std::vector<float> q(a.q.begin(), a.q.end());
+    q[2] = 0.5f;
+    q[which] = std::nanf("");
+    std::vector<float> v(a.m.nv, 0.0f);
+    sim::forward_kinematics(a.m, k, q.data(), v.data());
+    sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
+    // a NaN base pose: nothing touches; a NaN joint (LF_HAA): the LF foot does not, and every
+    // contact left (the other legs) is finite
+    for (int s = 0; s < a.layout.nslot; ++s) {
+      if (which < 7 || s == 0) {
+        EXPECT_FALSE(slots[s].active) << "q[" << which << "] NaN, slot " << s;
+      }
+      if (slots[s].active) {
+        EXPECT_TRUE(std::isfinite(slots[s].depth) && std::isfinite(slots[s].p.x) && std::isfinite(slots[s].n.z));
+      }
+    }
+    if (which < 7) {
+      EXPECT_EQ(ws.fcl_calls, 0) << "q[" << which << "] NaN";
+    }
+  }
+}
+
+// beyond the grid the surface is the border continued: a sphere 5 mm into that continued ground
+// half a metre outside the field gets depth 5 mm and the upward normal from both paths (not the
+// distance to the grid's edge)
+TEST(SphereFastPath, OutsideTheGridSeesTheBorderContinued) {
+  const sim::Model m = sphere_model(kR);
+  sim::ContactParams p;
+  sim::FclWorkspace fw(m, p, 0.1);
+  const Heightfield hf = field(TerrainType::SlopeUp, 3);  // border height 0.4 x (5 - 1) = 1.6 m
+  const int cells = sim::sphere_block_cells(kR, p.max_margin, hf.res());
+  for (auto [x, y] : {std::pair{5.5, 0.3}, std::pair{-0.2, -5.7}, std::pair{6.0, 6.0}}) {
+    const double h = hf.height(x, y);
+    EXPECT_NEAR(h, 1.6, 1e-5);
+    const Vec3<double> c{x, y, h + kR - 0.005};
+    Contact<double> fast, ref;
+    sim::sphere_heightfield_contact(hf, cells, c, kR, p.margin, fast);
+    ASSERT_EQ(sim::fcl_geom_contacts(m, p, fw, 0, {sim::identity3<double>(), c}, hf, true, &ref, 1), 1);
+    for (const Contact<double>* ct : {&fast, &ref}) {
+      EXPECT_TRUE(ct->active);
+      EXPECT_NEAR(ct->depth, 0.005, 1e-6) << x << ", " << y;
+      EXPECT_NEAR(ct->n.z, 1.0, 1e-6);
+      EXPECT_NEAR(ct->p.x, x, 1e-6);
+      EXPECT_NEAR(ct->p.y, y, 1e-6);
+      EXPECT_NEAR(ct->p.z, h, 1e-5);
+    }
+  }
+}
+
+// the velocity-aware margin: a foot 3 cm above the ground is no contact at rest and a speculative
+// one (gap 3 cm) when it falls at 3 m/s: min(0.01 + 0.01 x 3, 0.05) = 0.04 m; capped at max_margin
+TEST(DetectContacts, FastFeetGetTheirContactEarlier) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Flat, 0);
+  const double z = 1.0 - (a.lowest_foot(1.0) - kR) + 0.03;
+  a.q[2] = z;
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  sim::Kinematics<double> k(a.m);
+  std::vector<Contact<double>> slots(a.layout.nslot), ref(a.layout.nslot);
+  for (double vz : {0.0, -3.0, -30.0}) {
+    std::vector<double> v(a.m.nv, 0.0);
+    v[2] = vz;
+    sim::forward_kinematics(a.m, k, a.q.data(), v.data());
+    const int low = a.layout.sphere_geoms[0];
+    const double expect = std::min(a.p.margin + a.p.speculative_time * std::fabs(vz), a.p.max_margin);
+    EXPECT_NEAR(sim::sphere_margin(a.m, a.p, k, low), expect, 1e-12);
+    sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
+    sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
+    int active = 0;
+    for (int s = 0; s < 4; ++s) {
+      active += slots[s].active;
+      EXPECT_EQ(ref[s].active, slots[s].active);
+      if (slots[s].active) {
+        EXPECT_NEAR(ref[s].depth, slots[s].depth, 1e-9);
+      }
+    }
+    EXPECT_EQ(active, vz == 0.0 ? 0 : 4) << "vz " << vz;
+  }
+}
 }  // namespace

@@ -218,3 +218,46 @@ TEST(Heightfield, CellsInBox) {
   EXPECT_EQ(out.i1, 38);
   EXPECT_EQ(out.j1, 28);
 }
+
+// a NaN coordinate (a diverged env) is defined: NaN height, no slope along the NaN axis, no
+// out-of-range read, cell 0 in the index queries, never "near the ground"; +-inf reads the border
+TEST(Heightfield, NanCoordinatesAreDefined) {
+  const auto f = random_field(40, 30, 5);
+  const double nan = std::nan(""), inf = INFINITY;
+  for (auto [x, y] : {std::pair{nan, 1.5}, std::pair{-1.5, nan}, std::pair{nan, nan}}) {
+    EXPECT_TRUE(std::isnan(f.height(x, y)));
+    EXPECT_TRUE(std::isnan(f.height(float(x), float(y))));
+    double n[3];
+    f.normal(x, y, n);
+    EXPECT_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0, 1e-12);
+    double z, gx, gy;
+    f.height_gradient(x, y, z, gx, gy);
+    EXPECT_TRUE(std::isnan(z));
+    if (std::isnan(x)) {
+      EXPECT_EQ(gx, 0.0);
+    }
+    if (std::isnan(y)) {
+      EXPECT_EQ(gy, 0.0);
+    }
+    // the cull: a NaN anywhere is never near the ground; the range query reads in-range blocks
+    EXPECT_FALSE(f.may_be_within(x, y, x + 0.1, y + 0.1, -10.0, 0.01));
+    EXPECT_FALSE(f.may_be_within(-1.5, 1.5, -1.4, 1.6, nan, 0.01));
+    const sim::HeightRange r = f.height_range(x, y, 0.0, 2.0);
+    EXPECT_GE(r.lo, f.min_height());
+    EXPECT_LE(r.hi, f.max_height());
+    const auto c = f.cells_in_box(x, y, x, y);
+    EXPECT_EQ(c.i0, std::isnan(x) ? 0 : c.i0);
+    EXPECT_EQ(c.j0, std::isnan(y) ? 0 : c.j0);
+    EXPECT_GE(c.i0, 0);
+    EXPECT_GE(c.j0, 0);
+  }
+  // infinities clamp to the border vertices
+  EXPECT_EQ(f.height(-inf, 1.0), f.height(-2.0, 1.0));
+  EXPECT_EQ(f.height(inf, 1.0), f.height(-2.0 + 3.9, 1.0));
+  EXPECT_EQ(f.height(-1.0, inf), f.height(-1.0, 1.0 + 2.9));
+  const auto c = f.cells_in_box(-inf, -inf, inf, inf);
+  EXPECT_EQ(c.i0, 0);
+  EXPECT_EQ(c.j0, 0);
+  EXPECT_EQ(c.i1, 38);
+  EXPECT_EQ(c.j1, 28);
+}

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <thread>
 
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
@@ -20,13 +23,19 @@ const sim::Model& anymal() {
   return m;
 }
 
-// one field per (type, level) built once for the whole executable
+// one field per (type, level) built once for the whole executable; the fields reach 12 m + 4 m
+// around the spawns (5 s of random actions moves a robot a few metres; one that leaves a field sees
+// the border continued, sim/collision.h)
 const terrain::TerrainSet& terrains() {
-  static const terrain::TerrainSet set(terrain::LayoutParams{},
-                                       {{terrain::TerrainType::Flat, 0}, {terrain::TerrainType::StairsUp, 3},
-                                        {terrain::TerrainType::StairsDown, 3}, {terrain::TerrainType::SlopeUp, 3},
-                                        {terrain::TerrainType::SlopeDown, 3}, {terrain::TerrainType::Rough, 3}},
-                                       5);
+  static const terrain::TerrainSet set(
+      [] {
+        terrain::LayoutParams p;
+        p.reach = 12.0;
+        return p;
+      }(),
+      {{terrain::TerrainType::Flat, 0}, {terrain::TerrainType::StairsUp, 3}, {terrain::TerrainType::StairsDown, 3},
+       {terrain::TerrainType::SlopeUp, 3}, {terrain::TerrainType::SlopeDown, 3}, {terrain::TerrainType::Rough, 3}},
+      5);
   return set;
 }
 
@@ -72,53 +81,91 @@ bool finite(const sim::State<float>& s) {
   return true;
 }
 
-// 50 envs x 800 physics steps (200 policy steps of 0.02 s, 4 s) of uniform random actions in
-// [-1, 1]: 4e4 env-steps per terrain, not the 1e5 (that took ~70 s per terrain in Release on
-// this loaded 2-core machine; 1e5 is `herd rollout --envs 100 --seconds 5 --action random`)
-void random_actions(terrain::TerrainType type, bool check_depth) {
-  const terrain::TerrainKey key = terrain::normalize({type, 3});
+// 4e4 env-steps per terrain by default: 40 envs x 1000 physics steps (250 policy steps of 0.02 s,
+// 5 s) of uniform random actions in [-1, 1], in two independent halves on two threads (each its own
+// RolloutEnvs and workspaces). The 1e5 per terrain (100 envs) takes 14-31 s per terrain on
+// this shared 2-core machine, over the executable's one-minute budget: HERD_ROBUSTNESS_FULL=1 in the
+// environment runs it (figures in the DISABLED_ tests' comment). Checked: zero NaN/Inf, and every
+// env whose base is below the surface (an independent check of the geometry, every 10 policy
+// steps) reported fallen; the 2 cm foot depth where it holds (see the DISABLED_ tests).
+int envs_per_half() {
+  const char* full = std::getenv("HERD_ROBUSTNESS_FULL");
+  return full && std::string(full) == "1" ? 50 : 20;
+}
+
+struct RandomRun {
+  int nan_count = 0, nonfinite = 0, below_not_fallen = 0, checked_falls = 0, fallen_ever = 0;
+  double deepest_foot = 0.0;
+};
+
+RandomRun random_half(terrain::TerrainKey key, std::uint64_t seed) {
   const sim::Heightfield& hf = terrains().field(key);
-  tools::RolloutEnvs envs(anymal(), tools::RolloutConfig{}, hf, 50);
-  std::mt19937_64 rng(11);
+  tools::RolloutEnvs envs(anymal(), tools::RolloutConfig{}, hf, envs_per_half());
+  std::mt19937_64 rng(seed);
   envs.reset_all(terrains(), key, rng);
   std::vector<float> a(std::size_t(envs.size()) * anymal().njnt);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  double deepest_foot = 0.0;
-  int checked_falls = 0;
+  RandomRun r;
   tools::StepStats st;
-  for (int k = 0; k < 200; ++k) {
+  for (int k = 0; k < 250; ++k) {
     for (float& x : a) x = u(rng);
     st = envs.policy_step(a.data());
-    ASSERT_EQ(st.nan_count, 0) << "policy step " << k;
-    deepest_foot = std::max(deepest_foot, st.max_foot_penetration);
-    if (check_depth) ASSERT_LT(st.max_foot_penetration, 0.02) << "policy step " << k;
-    // a base below the surface (geometry alone) must be reported fallen
+    r.nan_count = std::max(r.nan_count, st.nan_count);
+    r.deepest_foot = std::max(r.deepest_foot, st.max_foot_penetration);
     if (k % 10 == 9)
       for (int e = 0; e < envs.size(); ++e)
         if (base_below_surface(hf, envs.state(e), 0.002)) {
-          ++checked_falls;
-          EXPECT_TRUE(envs.fallen(e)) << "env " << e << " at policy step " << k;
+          ++r.checked_falls;
+          r.below_not_fallen += !envs.fallen(e);
         }
   }
-  for (int e = 0; e < envs.size(); ++e) EXPECT_TRUE(finite(envs.state(e))) << e;
-  std::printf("%s level 3: deepest foot %.4f m, fallen now %d, ever %d, base-below checks %d\n",
-              terrain::terrain_type_name(type), deepest_foot, st.fallen, st.fallen_ever, checked_falls);
-  ::testing::Test::RecordProperty("deepest_foot", std::to_string(deepest_foot));
-  ::testing::Test::RecordProperty("fallen_ever", st.fallen_ever);
+  for (int e = 0; e < envs.size(); ++e) r.nonfinite += !finite(envs.state(e));
+  r.fallen_ever = st.fallen_ever;
+  return r;
 }
 
+void random_actions(terrain::TerrainType type, bool check_depth) {
+  const terrain::TerrainKey key = terrain::normalize({type, 3});
+  terrains();  // built before the threads start
+  RandomRun h[2];
+  std::thread t([&] { h[1] = random_half(key, 12); });
+  h[0] = random_half(key, 11);
+  t.join();
+  const int nan_count = h[0].nan_count + h[1].nan_count, nonfinite = h[0].nonfinite + h[1].nonfinite;
+  const double deepest = std::max(h[0].deepest_foot, h[1].deepest_foot);
+  const int checked = h[0].checked_falls + h[1].checked_falls, fallen = h[0].fallen_ever + h[1].fallen_ever;
+  std::printf("%s level 3, %d env-steps: deepest foot %.4f m, fallen ever %d of %d, base-below checks %d\n",
+              terrain::terrain_type_name(type), 2 * envs_per_half() * 1000, deepest, fallen, 2 * envs_per_half(), checked);
+  ::testing::Test::RecordProperty("deepest_foot", std::to_string(deepest));
+  ::testing::Test::RecordProperty("fallen_ever", fallen);
+  EXPECT_EQ(nan_count, 0);
+  EXPECT_EQ(nonfinite, 0);
+  if (check_depth) {
+    EXPECT_LT(deepest, 0.02);
+  }
+  EXPECT_EQ(h[0].below_not_fallen + h[1].below_not_fallen, 0) << "a base below the surface not reported fallen";
+}
+
+// NaN/Inf and falls on every terrain; the 2 cm foot depth where it holds
 TEST(Robustness, RandomActionsFlat) { random_actions(terrain::TerrainType::Flat, true); }
 TEST(Robustness, RandomActionsSlopeUp) { random_actions(terrain::TerrainType::SlopeUp, true); }
-// no NaN, falls detected; the 2 cm foot depth is checked below
 TEST(Robustness, RandomActionsStairsUp) { random_actions(terrain::TerrainType::StairsUp, false); }
 TEST(Robustness, RandomActionsStairsDown) { random_actions(terrain::TerrainType::StairsDown, false); }
 TEST(Robustness, RandomActionsSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, false); }
 TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Rough, false); }
 
-// DISABLED: the "no foot deeper than 2 cm" fails on these four (measured 14:40 UTC, main
-// 563d0bd): deepest foot 2.16 cm stairs_up, 2.08 cm stairs_down, 2.17 cm slope_down, 2.71 cm rough
-// (flat 1.64, slope_up 1.66 pass above): fast feet (random actions) move beyond the 1 cm
-// speculative margin in one 5 ms step. Reported to the lead.
+// DISABLED: the "no foot deeper than 2 cm" still fails on these four. Measured with the
+// velocity-aware speculative margin of the feet (ContactParams::speculative_time 0.01 s,
+// max_margin 0.05 m): at 1e5 env-steps (16:00 UTC) deepest foot 2.09 cm stairs_up, 2.19
+// stairs_down, 2.14 slope_down (flat 1.75, slope_up 1.75); at the default 4e4 (16:18 UTC) 2.19
+// stairs_up, 3.32 stairs_down, 2.86 rough. Why (16:20 UTC, the step loop instrumented per foot):
+// the margin removed the tunnelling (deep events whose contact was inactive the step before: 3-6
+// per 4e4 env-steps without it, 0 with it), and 100 PGS sweeps instead of 30 do not help. Every
+// deep event is a contact that was already active (0.1-1.5 cm) and deepens by 1-2.5 cm in one step
+// at a concave corner: a rough-ground hollow between facets, or the foot of a stair riser. A foot
+// sphere has one contact slot (the closest point), so the solve holds it against one face while it
+// slides into the neighbouring one. Needs more than one contact per foot (the same cause as
+// StandMujoco.DISABLED_RoughWedgedFoot). Not fixed.
 TEST(Robustness, DISABLED_FootDepthStairsUp) { random_actions(terrain::TerrainType::StairsUp, true); }
 TEST(Robustness, DISABLED_FootDepthStairsDown) { random_actions(terrain::TerrainType::StairsDown, true); }
 TEST(Robustness, DISABLED_FootDepthSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, true); }

@@ -95,7 +95,12 @@ Drop herd_drop(const sim::Heightfield& f, Spot s, double kp, double kd) {
   return d;
 }
 
-Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd) {
+// MuJoCo's friction: its defaults (pyramidal cone, soft: the feet slip under load), or Herd's model
+// (the elliptic Coulomb cone with MuJoCo's noslip post-solve: friction that holds without creep;
+// normal contact stays MuJoCo's soft default)
+enum class MjFriction { Default, Coulomb };
+
+Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd, MjFriction fr = MjFriction::Default) {
   tools::MujocoSceneOptions o;
   o.kp = kp;
   o.kd = kd;
@@ -103,6 +108,12 @@ Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd) {
   o.center_x = s.x;
   o.center_y = s.y;
   tools::MujocoScene sc(anymal(), &f, o);
+  if (fr == MjFriction::Coulomb) {
+    // mjOption is plain data of the scene's own mjModel (MujocoScene has no option for it)
+    mjModel* mm = const_cast<mjModel*>(sc.model());
+    mm->opt.cone = mjCONE_ELLIPTIC;
+    mm->opt.noslip_iterations = 20;
+  }
   auto d = sc.make_data();
   const double g = ground_under(f, s);
   sc.reset(d.get(), s.x, s.y, g + 0.6);
@@ -175,35 +186,57 @@ TEST(StandMujoco, FlatKp300) {
   EXPECT_LT(h.creep, 0.002);
 }
 
-// DISABLED: fails the 1.5 cm on 2 of the 6 drops (measured 14:38 UTC, main 563d0bd + this
-// branch): rough level 1 at (0, 0): Herd 0.527 m, MuJoCo 0.492 m; level 3 at (1.3, -0.7): Herd 0.518,
-// MuJoCo 0.449 (the other four within 1.5 cm). Neither sinks (feet within 1 cm of the surface in
-// both): the postures differ, MuJoCo's feet slide outward while Herd's stick. Run with
-// --gtest_also_run_disabled_tests to see the figures.
-TEST(StandMujoco, DISABLED_Rough) {
-  for (int level : {1, 3}) {
-    std::mt19937_64 rng(7 + level);
-    const sim::Heightfield f = terrain::generate(field_params(), terrain::TerrainType::Rough, level, rng);
-    for (Spot s : {Spot{0.0, 0.0}, Spot{1.3, -0.7}, Spot{-2.1, 1.6}}) {
-      const Drop h = herd_drop(f, s, 80.0, 2.0), m = mujoco_drop(f, s, 80.0, 2.0);
-      const std::string what = "rough level " + std::to_string(level) + " at (" + std::to_string(s.x) + ", " +
-                               std::to_string(s.y) + ") kp 80";
-      report(what.c_str(), h, m);
-      EXPECT_NEAR(h.z1, m.z1, 0.015) << what;
-      EXPECT_EQ(h.stands, m.stands) << what;
-    }
+// Rough ground, levels 1 and 3, three drop spots each. Against MuJoCo's defaults Herd stands higher
+// by up to 6.9 cm (14:38 UTC; 16:00 UTC: level 1 (0, 0) Herd 0.527 m, MuJoCo 0.492; level 3
+// (1.3, -0.7) 0.518 vs 0.449). Why (measured 16:00 UTC, tests/sim figures in the report): not chaos
+// (both engines move less than 1.5 cm under 2-5 mm shifts of the drop point) and not the geometry
+// or the solver (Herd with 100 PGS sweeps gives the same heights to 0.1 mm): MuJoCo's default
+// pyramidal soft friction lets the feet slip outward while they take the landing's load, more on
+// rough ground's slanted facets; with MuJoCo's elliptic cone and its noslip pass (Coulomb friction
+// that holds, Herd's model) MuJoCo stands within 0.1-1.1 cm of Herd at five of the six drops. The
+// sixth, level 3 at (0, 0), stays 2.2 cm apart: MuJoCo wedges the RH foot between facets with four
+// contacts where Herd's one-contact-per-foot sphere slides 10 cm down into a hollow (a real
+// difference of Herd's model: DISABLED_RoughWedgedFoot below).
+void rough_drop(int level, Spot s, bool expect_agree) {
+  std::mt19937_64 rng(7 + level);
+  const sim::Heightfield f = terrain::generate(field_params(), terrain::TerrainType::Rough, level, rng);
+  const Drop h = herd_drop(f, s, 80.0, 2.0), m = mujoco_drop(f, s, 80.0, 2.0, MjFriction::Coulomb);
+  const Drop md = mujoco_drop(f, s, 80.0, 2.0);
+  const std::string what = "rough level " + std::to_string(level) + " at (" + std::to_string(s.x) + ", " +
+                           std::to_string(s.y) + ") kp 80";
+  report((what + ", MuJoCo Coulomb").c_str(), h, m);
+  std::printf("  MuJoCo defaults: z(1 s) %.4f\n", md.z1);
+  if (expect_agree) {
+    EXPECT_NEAR(h.z1, m.z1, 0.015) << what;
   }
+  EXPECT_EQ(h.stands, m.stands) << what;
+  EXPECT_TRUE(h.stands) << what;
+  EXPECT_LT(h.creep, 0.01) << what;
 }
 
+TEST(StandMujoco, RoughLevel1) {
+  for (Spot s : {Spot{0.0, 0.0}, Spot{1.3, -0.7}, Spot{-2.1, 1.6}}) rough_drop(1, s, true);
+}
+TEST(StandMujoco, RoughLevel3) {
+  for (Spot s : {Spot{1.3, -0.7}, Spot{-2.1, 1.6}}) rough_drop(3, s, true);
+}
+// DISABLED: Herd 0.468 m, MuJoCo (Coulomb friction) 0.490 m, MuJoCo defaults 0.480 m at 1 s: Herd's
+// RH foot lands at (-0.60, -0.30, 0.044), MuJoCo's at (-0.51, -0.35, 0.085) held by 4 contacts
+// against neighbouring facets; Herd has one contact per foot sphere (the closest point), which
+// cannot wedge a foot between two facets. Needs more than one contact slot per foot.
+TEST(StandMujoco, DISABLED_RoughWedgedFoot) { rough_drop(3, Spot{0.0, 0.0}, true); }
+
 // level 2 and 3 stairs, up and down: on the platform, and half on the first step edge (base over the
-// edge at 1.5 m: the platform is 3 m wide), straight and at 45 degrees across the corner
-// DISABLED: 15 of the 16 drops agree (measured 14:42 UTC on main 563d0bd + this branch); at the
-// stairs_up level 2 edge (1.5, 0) Herd falls (base 0.13 m below the step top at 3 s, base contact)
-// where MuJoCo stands crouched (base 0.14 m above it). Both stand on every platform spawn; both fall
-// at every corner spawn and on level 3 edges; both stand at the stairs_down level 2 edge (1.5, 0).
-// With the solver's unmerged full sim::step (14:20 UTC) the drop at stairs_up level 2 (0, -1.5)
-// went non-finite; main's stages do not. Reported to the lead.
-TEST(StandMujoco, DISABLED_StairsStandOrFallAlike) {
+// edge at 1.5 m: the platform is 3 m wide), straight and at 45 degrees across the corner.
+// A drop's outcome counts only where it is well posed for the reference: MuJoCo's outcome is the
+// same with the drop point moved 2 cm either way along x and along y. The stairs_up level 2 edge
+// (1.5, 0) is not (measured 16:10 UTC, both engines): 1 cm further out both fall, 1 cm further in
+// both stand; exactly at 1.5 m MuJoCo stands crouched and Herd falls: the spot sits on the
+// stand/fall boundary, where the outcome is decided by millimetres, not by the contact model.
+// Every drop must stay finite in Herd (robots tumbling down the stairs leave the 6 m field: the
+// border continued, sim/collision.h; before that fix two drops went non-finite).
+TEST(StandMujoco, StairsStandOrFallAlike) {
+  int compared = 0, skipped = 0;
   for (auto type : {terrain::TerrainType::StairsUp, terrain::TerrainType::StairsDown})
     for (int level : {2, 3}) {
       std::mt19937_64 rng(1);
@@ -213,9 +246,21 @@ TEST(StandMujoco, DISABLED_StairsStandOrFallAlike) {
         const std::string what = std::string(terrain::terrain_type_name(type)) + " level " + std::to_string(level) +
                                  " at (" + std::to_string(s.x) + ", " + std::to_string(s.y) + ")";
         report(what.c_str(), h, m);
+        EXPECT_TRUE(std::isfinite(h.z3)) << what;
+        bool well_posed = true;
+        for (Spot d : {Spot{0.02, 0.0}, Spot{-0.02, 0.0}, Spot{0.0, 0.02}, Spot{0.0, -0.02}})
+          well_posed &= mujoco_drop(f, {s.x + d.x, s.y + d.y}, 80.0, 2.0).stands == m.stands;
+        if (!well_posed) {
+          std::printf("  not well posed (MuJoCo's outcome changes within 2 cm): not compared\n");
+          ++skipped;
+          continue;
+        }
+        ++compared;
         EXPECT_EQ(h.stands, m.stands) << what;
       }
     }
+  std::printf("stairs: %d drops compared, %d on a stand/fall boundary\n", compared, skipped);
+  EXPECT_GE(compared, 13);
 }
 
 }  // namespace

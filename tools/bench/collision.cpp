@@ -5,7 +5,9 @@
 // FclOnly/<terrain>:       detect_contacts_fcl, every primitive through the FCL path, culled
 // FclOnlyNoCull/<terrain>: every primitive through the FCL path, no cull
 // SphereFastPath:          one foot, the fast path alone
-// terrains: 0 = rough level 3, 1 = stairs_up level 2. Counters: contacts and FCL calls per step.
+// terrains: 0 = rough level 3, 1 = stairs_up level 2, 2 = flat. Counters: contacts and FCL calls
+// per step. The poses carry no velocity: the feet's margin is ContactParams::margin (the block is
+// sized for max_margin, as in the step). Report medians of CPU time.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -34,8 +36,9 @@ struct Scene {
     terrain::GeneratorParams gp;
     gp.half_size = 8.0;
     std::mt19937_64 trng(7);
-    hf = terrain == 0 ? terrain::generate(gp, terrain::TerrainType::Rough, 3, trng)
-                      : terrain::generate(gp, terrain::TerrainType::StairsUp, 2, trng);
+    hf = terrain == 0   ? terrain::generate(gp, terrain::TerrainType::Rough, 3, trng)
+         : terrain == 1 ? terrain::generate(gp, terrain::TerrainType::StairsUp, 2, trng)
+                        : terrain::flat_field(gp);
     // the stand height: lowest foot centre one radius above flat ground
     std::vector<double> q(m.nq, 0.0);
     q[3] = 1.0;
@@ -51,8 +54,8 @@ struct Scene {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int n = 0; n < kPoses; ++n) {
       std::vector<double> qn = q;
-      qn[0] = terrain == 0 ? 3.0 * u(rng) : 2.0 + 0.8 * u(rng);
-      qn[1] = terrain == 0 ? 3.0 * u(rng) : 0.5 * u(rng);
+      qn[0] = terrain == 1 ? 2.0 + 0.8 * u(rng) : 3.0 * u(rng);
+      qn[1] = terrain == 1 ? 0.5 * u(rng) : 3.0 * u(rng);
       qn[2] = stand + double(hf.height(qn[0], qn[1])) + 0.02 * u(rng);
       // small roll and pitch, any yaw
       const double yaw = M_PI * u(rng), roll = 0.1 * u(rng), pitch = 0.1 * u(rng);
@@ -73,8 +76,8 @@ struct Scene {
 };
 
 Scene& scene(int terrain) {
-  static Scene rough(0), stairs(1);
-  return terrain == 0 ? rough : stairs;
+  static Scene rough(0), stairs(1), flat(2);
+  return terrain == 0 ? rough : terrain == 1 ? stairs : flat;
 }
 
 template <class S>
@@ -133,7 +136,7 @@ void BM_FclOnlyNoCull(benchmark::State& state) { fcl_only(state, false); }
 void BM_SphereFastPath(benchmark::State& state) {
   Scene& s = scene(0);
   const int g = s.layout.sphere_geoms[0];
-  const int cells = sim::sphere_block_cells(robot::anymal_d_foot_radius, s.p.margin, s.hf.res());
+  const int cells = sim::sphere_block_cells(robot::anymal_d_foot_radius, s.p.max_margin, s.hf.res());
   sim::Contact<double> c;
   long i = 0;
   for (auto _ : state) {
@@ -144,10 +147,10 @@ void BM_SphereFastPath(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_Detect)->Arg(0)->Arg(1);
-BENCHMARK(BM_DetectFloat)->Arg(0)->Arg(1);
-BENCHMARK(BM_FclOnly)->Arg(0)->Arg(1);
-BENCHMARK(BM_FclOnlyNoCull)->Arg(0)->Arg(1);
+BENCHMARK(BM_Detect)->Arg(2)->Arg(0)->Arg(1);
+BENCHMARK(BM_DetectFloat)->Arg(2)->Arg(0)->Arg(1);
+BENCHMARK(BM_FclOnly)->Arg(2)->Arg(0)->Arg(1);
+BENCHMARK(BM_FclOnlyNoCull)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_SphereFastPath);
 
 }  // namespace
