@@ -43,6 +43,23 @@ double EpteAccumulator::epte_sp(int K) const {
   return (sum_ + static_cast<double>(K - steps_)) / static_cast<double>(K);
 }
 
+void EpteAccumulator::restore(double error_sum, int steps) {
+  if (!std::isfinite(error_sum) || error_sum < 0.0 || steps < 0 || error_sum > steps)
+    throw std::invalid_argument("EPTE-SP accumulator: error sum " + std::to_string(error_sum) + " over " +
+                                std::to_string(steps) + " steps is not a valid state");
+  sum_ = error_sum;
+  steps_ = steps;
+}
+
+void EpisodeTracker::restore(const Raw& r) {
+  if (!std::isfinite(r.reward))
+    throw std::invalid_argument("episode tracker: reward " + std::to_string(r.reward) + " is not finite");
+  vx_.restore(r.vx_sum, r.vx_steps);
+  wz_.restore(r.wz_sum, r.wz_steps);
+  task_ = r.task;
+  reward_ = r.reward;
+}
+
 void EpisodeTracker::reset(int task) {
   task_ = task;
   vx_.reset();

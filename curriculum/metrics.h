@@ -42,6 +42,11 @@ class EpteAccumulator {
   // throws std::invalid_argument when K < 1 or steps() > K
   double epte_sp(int episode_length) const;
 
+  // the running sum of e_t, for checkpoints; restore throws std::invalid_argument on a negative or
+  // non-finite sum or a negative step count
+  double error_sum() const { return sum_; }
+  void restore(double error_sum, int steps);
+
  private:
   EpteConfig config_;
   double sum_ = 0.0;
@@ -67,6 +72,15 @@ class EpisodeTracker {
   void add_step(double cmd_vx, double vx, double cmd_wz, double wz, double reward);
   // the result of the episode that ran `episode_length` steps or fell after the steps fed
   EpisodeResult finish(int episode_length) const;
+
+  // the running episode, for checkpoints (restore validates like EpteAccumulator::restore)
+  struct Raw {
+    int task = 0;
+    double vx_sum = 0.0, wz_sum = 0.0, reward = 0.0;
+    int vx_steps = 0, wz_steps = 0;
+  };
+  Raw raw() const { return {task_, vx_.error_sum(), wz_.error_sum(), reward_, vx_.steps(), wz_.steps()}; }
+  void restore(const Raw& r);
 
  private:
   int task_ = 0;

@@ -98,3 +98,28 @@ TEST(Metrics, AggregatorPerTask) {
   EXPECT_THROW(agg.add({0, 0.1, 0.1, 1001, 1000, 1.0}), std::invalid_argument);
   EXPECT_THROW(agg.add({0, 0.1, 0.1, 10, 1000, NAN}), std::invalid_argument);
 }
+
+// a tracker restored from its raw state finishes its episode exactly as the original
+TEST(Metrics, TrackerRestore) {
+  EpisodeTracker a;
+  a.reset(3);
+  a.add_step(1.0, 0.8, 0.5, 0.0, 0.25);
+  a.add_step(1.0, 1.1, 0.5, 0.6, 0.5);
+  EpisodeTracker b;
+  b.restore(a.raw());
+  a.add_step(0.2, 0.0, 0.0, 0.05, 1.0);
+  b.add_step(0.2, 0.0, 0.0, 0.05, 1.0);
+  const EpisodeResult ra = a.finish(10), rb = b.finish(10);
+  EXPECT_EQ(rb.task, 3);
+  EXPECT_EQ(ra.epte_vx, rb.epte_vx);
+  EXPECT_EQ(ra.epte_wz, rb.epte_wz);
+  EXPECT_EQ(ra.alive_steps, rb.alive_steps);
+  EXPECT_EQ(ra.reward, rb.reward);
+  EXPECT_NEAR(ra.epte_vx, (0.2 + 0.1 + 1.0 + 7.0) / 10.0, 1e-12);
+  EpisodeTracker::Raw bad = a.raw();
+  bad.vx_sum = 5.0;  // more error than steps
+  EXPECT_THROW(b.restore(bad), std::invalid_argument);
+  bad = a.raw();
+  bad.reward = NAN;
+  EXPECT_THROW(b.restore(bad), std::invalid_argument);
+}
