@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -95,7 +96,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
 
 template <class V>
 void visit(V& v, curriculum::CurriculumConfig& c) {
-  v.field("strategy", c.strategy);
+  v.field("method", c.strategy);  // lp | alp | plr | lrpc | sc | uniform ("strategy" is read as an alias)
   v.field("beta", c.beta);
   v.field("floor", c.floor);
   v.field("stage_length", c.stage_length);
@@ -153,6 +154,7 @@ void visit(V& v, TrainConfig& c) {
     v.section("wz", [&] { visit(v, c.tasks.wz); });
     v.field("terrain", c.tasks.terrain);
     v.field("terrain_level", c.tasks.terrain_level);
+    v.field("terrain_levels", c.tasks.terrain_levels);
   });
   v.section("curriculum", [&] { visit(v, c.curriculum); });
   v.section("ppo", [&] { visit(v, c.ppo); });
@@ -356,6 +358,27 @@ std::string apply_override(YAML::Node& root, const std::string& ov) {
   return key;
 }
 
+// curriculum.strategy, the old name of curriculum.method, becomes curriculum.method; an override of
+// either wins over the file; both set to different values at the same level is an error
+void rename_strategy_key(YAML::Node& root, const std::string& source, const std::set<std::string>& override_keys) {
+  if (!root["curriculum"] || !root["curriculum"].IsMap()) return;
+  YAML::Node cur = root["curriculum"];
+  if (!cur["strategy"]) return;
+  const YAML::Node old_value = cur["strategy"];
+  if (cur["method"]) {
+    const bool old_ov = override_keys.count("curriculum.strategy") > 0;
+    const bool new_ov = override_keys.count("curriculum.method") > 0;
+    if (old_ov == new_ov && scalar_text(cur["method"]) != scalar_text(old_value))
+      throw std::invalid_argument(source + ": curriculum.method = '" + scalar_text(cur["method"]) +
+                                  "' and curriculum.strategy (its old name) = '" + scalar_text(old_value) +
+                                  "' disagree: give curriculum.method only");
+    if (old_ov && !new_ov) cur["method"] = YAML::Clone(old_value);
+  } else {
+    cur["method"] = YAML::Clone(old_value);
+  }
+  cur.remove("strategy");
+}
+
 }  // namespace
 
 TrainConfig parse_train_config(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
@@ -369,6 +392,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   if (!root.IsMap()) throw std::invalid_argument(source + ": the config must be a map of keys");
   std::set<std::string> keys;
   for (const auto& ov : overrides) keys.insert(apply_override(root, ov));
+  rename_strategy_key(root, source, keys);
   TrainConfig c;
   Reader r(root, source, keys);
   visit(r, c);
@@ -420,6 +444,18 @@ void validate(const TrainConfig& c) {
   }
   req(c.tasks.terrain_level >= 0 && c.tasks.terrain_level < terrain::kNumLevels, "tasks.terrain_level",
       std::to_string(c.tasks.terrain_level), "must be in 0..3");
+  for (size_t i = 0; i < c.tasks.terrain_levels.size(); ++i) {
+    const int l = c.tasks.terrain_levels[i];
+    req(l >= 0 && l < terrain::kNumLevels, "tasks.terrain_levels[" + std::to_string(i) + "]", std::to_string(l), "must be in 0..3");
+    for (size_t k = 0; k < i; ++k)
+      req(c.tasks.terrain_levels[k] != l, "tasks.terrain_levels[" + std::to_string(i) + "]", std::to_string(l),
+          "appears twice");
+  }
+  try {
+    curriculum::strategy_from_name(c.curriculum.strategy);
+  } catch (const std::exception& e) {
+    req(false, "curriculum.method", "'" + c.curriculum.strategy + "'", e.what());
+  }
   rl::validate(c.env);
   rl::validate(c.ppo);
   curriculum::TaskSpace space(task_space_config(c.tasks));
@@ -445,7 +481,33 @@ curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t) {
     d.options = t.terrain;
     cfg.dims.push_back(d);
   }
+  if (t.terrain_levels.size() > 1) {
+    curriculum::DimensionConfig d;
+    d.name = "level";
+    d.kind = curriculum::DimKind::Categorical;
+    for (int l : t.terrain_levels) d.options.push_back("L" + std::to_string(l));
+    cfg.dims.push_back(d);
+  }
   return cfg;
+}
+
+terrain::TerrainKey task_terrain(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task) {
+  std::string type = t.terrain.front();
+  if (space.has_dim("terrain")) type = space.category_name(task, space.dim_index("terrain"));
+  int level = t.terrain_levels.empty() ? t.terrain_level : t.terrain_levels.front();
+  if (space.has_dim("level")) level = t.terrain_levels.at(space.category(task, space.dim_index("level")));
+  return terrain::normalize({terrain::parse_terrain_type(type), level});
+}
+
+std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t) {
+  const std::vector<int> levels = t.terrain_levels.empty() ? std::vector<int>{t.terrain_level} : t.terrain_levels;
+  std::vector<terrain::TerrainKey> keys;
+  for (const auto& type : t.terrain)
+    for (int l : levels) {
+      const terrain::TerrainKey k = terrain::normalize({terrain::parse_terrain_type(type), l});
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    }
+  return keys;
 }
 
 }  // namespace tools

@@ -10,6 +10,7 @@
 #include "curriculum/curriculum.h"
 #include "rl/locomotion.h"
 #include "rl/ppo/config.h"
+#include "terrain/layout.h"
 
 namespace tools {
 
@@ -28,6 +29,9 @@ struct TaskSpaceSpec {
   CommandAxisConfig wz;
   std::vector<std::string> terrain{"flat"};  // terrain type names (terrain/generators.h), a dimension when > 1
   int terrain_level = 2;                     // level of the non-flat types, 0..3
+  // levels as a task dimension "level" (options "L<k>"), when given: they replace terrain_level;
+  // a dimension when > 1 (experiment C: [0, 1, 2, 3])
+  std::vector<int> terrain_levels;
 };
 
 struct TrainConfig {
@@ -62,7 +66,13 @@ std::string to_yaml(const TrainConfig& c);
 // checks ranges (num_envs >= 1, ...) and the PPO and task settings; throws naming key and value
 void validate(const TrainConfig& c);
 
-// the curriculum task space of the spec (continuous dims vx, vy, wz when they vary; terrain when > 1)
+// the curriculum task space of the spec (continuous dims vx, vy, wz when they vary; terrain when > 1;
+// level when terrain_levels has > 1 entries)
 curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t);
+
+// the terrain of a task of the spec's task space (its terrain and level cells, else the spec's single
+// type and level), and every terrain a task of the spec can have
+terrain::TerrainKey task_terrain(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task);
+std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t);
 
 }  // namespace tools

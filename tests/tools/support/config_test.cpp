@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "terrain/generators.h"
 #include "tools/support/config.h"
 
 namespace {
@@ -121,6 +122,66 @@ TEST(Config, YamlRoundTrip) {
   EXPECT_DOUBLE_EQ(d.ppo.learning_rate, 0.000123456789);
   EXPECT_EQ(d.run_name, "abc");
   EXPECT_EQ(d.curriculum.strategy, "lp");
+}
+
+// the experiment tasks of SPEC §5 and the curriculum method as a config value
+TEST(Config, ExperimentTasksAreSpec5) {
+  const tools::TrainConfig a = tools::load_train_config(tools::task_config_path("exp_a_flat"));
+  EXPECT_EQ(a.experiment_name, "exp_a_flat");
+  EXPECT_EQ(a.curriculum.strategy, "lp");
+  EXPECT_EQ(curriculum::TaskSpace(tools::task_space_config(a.tasks)).num_tasks(), 8);
+  const tools::TrainConfig b = tools::load_train_config(tools::task_config_path("exp_b_terrains"));
+  const curriculum::TaskSpace sb(tools::task_space_config(b.tasks));
+  ASSERT_EQ(sb.num_tasks(), 6);
+  EXPECT_TRUE(b.env.height_scan);
+  EXPECT_EQ(sb.task_name(0), "vx[0.0,1.0] vy[0.0,1.0] wz[0.0,1.0] stairs_down");
+  EXPECT_EQ(tools::task_terrain(b.tasks, sb, 5).type, terrain::TerrainType::Flat);
+  EXPECT_EQ(tools::task_terrain(b.tasks, sb, 1).level, 2);
+  const tools::TrainConfig c = tools::load_train_config(tools::task_config_path("exp_c_scaled"));
+  const curriculum::TaskSpace sc(tools::task_space_config(c.tasks));
+  ASSERT_EQ(sc.num_tasks(), 600);
+  EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{512, 256, 128}));
+  // id = (((vx * 1 + vy) * 6 + wz) * 5 + terrain) * 4 + level
+  const int id = (((3 * 1 + 0) * 6 + 5) * 5 + 1) * 4 + 2;
+  EXPECT_EQ(sc.task_name(id), "vx[1.5,2.0] vy[0.0,0.5] wz[2.5,3.0] stairs_up L2");
+  const terrain::TerrainKey k = tools::task_terrain(c.tasks, sc, id);
+  EXPECT_EQ(k.type, terrain::TerrainType::StairsUp);
+  EXPECT_EQ(k.level, 2);
+  EXPECT_EQ(tools::task_terrain_keys(c.tasks).size(), 20u);
+}
+
+TEST(Config, CurriculumMethodKeyAndItsOldName) {
+  EXPECT_EQ(tools::parse_train_config("curriculum:\n  method: alp\n", "my.yaml").curriculum.strategy, "alp");
+  EXPECT_EQ(tools::parse_train_config("", "my.yaml", {"curriculum.method=plr"}).curriculum.strategy, "plr");
+  // the old key is read as the new one; an override of either wins over the file
+  EXPECT_EQ(tools::parse_train_config("curriculum:\n  strategy: lrpc\n", "my.yaml").curriculum.strategy, "lrpc");
+  EXPECT_EQ(tools::parse_train_config("curriculum:\n  method: lp\n", "my.yaml", {"curriculum.strategy=sc"}).curriculum.strategy,
+            "sc");
+  EXPECT_EQ(tools::parse_train_config("curriculum:\n  strategy: lp\n", "my.yaml", {"curriculum.method=sc"}).curriculum.strategy,
+            "sc");
+  std::string m = error_of("curriculum:\n  method: lp\n  strategy: alp\n");
+  EXPECT_NE(m.find("disagree"), std::string::npos) << m;
+  m = error_of("", {"curriculum.method=lp-acrl"});
+  EXPECT_NE(m.find("curriculum.method"), std::string::npos) << m;
+  EXPECT_NE(m.find("lp-acrl"), std::string::npos) << m;
+  // the resolved config writes the new key
+  const std::string y = tools::to_yaml(tools::parse_train_config("curriculum:\n  strategy: alp\n", "my.yaml"));
+  EXPECT_NE(y.find("method: \"alp\""), std::string::npos) << y;
+  EXPECT_EQ(y.find("strategy"), std::string::npos) << y;
+}
+
+TEST(Config, TerrainLevelsAreADimension) {
+  const tools::TrainConfig c =
+      tools::parse_train_config("tasks:\n  terrain: [rough, slope_up]\n  terrain_levels: [1, 3]\n", "my.yaml");
+  const curriculum::TaskSpace s(tools::task_space_config(c.tasks));
+  ASSERT_EQ(s.num_tasks(), 8 * 2 * 2);
+  EXPECT_EQ(s.task_name(3), "vx[0.0,0.5] slope_up L3");
+  EXPECT_EQ(tools::task_terrain(c.tasks, s, 3).level, 3);
+  EXPECT_EQ(tools::task_terrain(c.tasks, s, 0).level, 1);
+  std::string m = error_of("tasks:\n  terrain_levels: [0, 4]\n");
+  EXPECT_NE(m.find("tasks.terrain_levels[1]"), std::string::npos) << m;
+  m = error_of("tasks:\n  terrain_levels: [2, 2]\n");
+  EXPECT_NE(m.find("twice"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+# Experiment A (SPEC §5, paper "Multi-Level Linear-Velocity Tracking on Flat Terrain"): flat ground,
+# |v_x*| in [0, 4] m/s in 8 tasks of 0.5 m/s, v_y* = w_z* = 0, no height scan, [128, 128, 128]
+# networks, 4096 envs, 300 PPO iterations. The curriculum is a config value:
+#   herd train --task exp_a_flat curriculum.method=uniform        (lp | alp | plr | lrpc | sc | uniform)
+#   herd experiment --task exp_a_flat --methods lp,alp,plr,lrpc,sc,uniform --seeds 3
+# SC grows |v_x,max| along the vx dimension: 1 + 3 / (1 + exp(-0.002 (k - 1000))) (reaches 4 m/s only
+# near k = 3000, so within 300 iterations SC trains |v_x*| <= 1.59 m/s: the paper's schedule as given).
+# Every key not given here keeps its default (tools/support/config.h, rl/locomotion.h,
+# rl/ppo/config.h, curriculum/curriculum.h: beta 1, floor 0.1, stage_length 5, ema 0.5, carry).
+experiment_name: exp_a_flat
+seed: 1
+num_envs: 4096
+max_iterations: 300
+save_interval: 50
+
+env:
+  episode_length_s: 20.0
+  decimation: 4
+  action_scale: 0.5
+  height_scan: false
+  rewards:  # the paper's weights (SPEC §4), each term times the policy dt 0.02
+    track_lin_vel_xy_exp: 1.0
+    track_ang_vel_z_exp: 0.5
+    lin_vel_z_l2: 4.0
+    ang_vel_xy_l2: 0.05
+    joint_motion_l2: 0.001
+    dof_torques_l2: 0.00002
+    action_rate_l2: 0.25
+    undesired_contacts: 0.001
+    feet_air_time: 2.0
+
+tasks:
+  vx: {lo: 0.0, hi: 4.0, cells: 8}
+  vy: {lo: 0.0, hi: 0.0, cells: 1}
+  wz: {lo: 0.0, hi: 0.0, cells: 1}
+  terrain: [flat]
+
+curriculum:
+  method: lp
+
+ppo:
+  actor_hidden: [128, 128, 128]
+  critic_hidden: [128, 128, 128]
