@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "robot/anymal_d.h"
+#include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
 #include "terrain/generators.h"
 
@@ -45,17 +46,11 @@ rl::TaskInfo CurriculumTaskSource::task_info(int task) const {
       info.command[a] = {axis.lo, axis.hi, true};
     }
   }
-  std::string type = spec_.terrain.front();
-  if (space.has_dim("terrain")) type = space.category_name(task, space.dim_index("terrain"));
-  info.terrain = terrain::normalize({terrain::parse_terrain_type(type), spec_.terrain_level});
+  info.terrain = task_terrain(spec_, space, task);
   return info;
 }
 
-std::vector<terrain::TerrainKey> CurriculumTaskSource::terrain_keys() const {
-  std::vector<terrain::TerrainKey> keys;
-  for (const auto& t : spec_.terrain) keys.push_back(terrain::normalize({terrain::parse_terrain_type(t), spec_.terrain_level}));
-  return keys;
-}
+std::vector<terrain::TerrainKey> CurriculumTaskSource::terrain_keys() const { return task_terrain_keys(spec_); }
 
 FixedCommandSource::FixedCommandSource(const std::array<double, 3>& cmd, terrain::TerrainKey key) {
   for (int a = 0; a < 3; ++a) info_.command[a] = {cmd[a], cmd[a], false};
@@ -86,17 +81,11 @@ rl::TaskInfo EvalTaskSource::task_info(int task) const {
       info.command[a] = {axis.lo, axis.hi, true};
     }
   }
-  std::string type = spec_.terrain.front();
-  if (space_.has_dim("terrain")) type = space_.category_name(task, space_.dim_index("terrain"));
-  info.terrain = terrain::normalize({terrain::parse_terrain_type(type), spec_.terrain_level});
+  info.terrain = task_terrain(spec_, space_, task);
   return info;
 }
 
-std::vector<terrain::TerrainKey> EvalTaskSource::terrain_keys() const {
-  std::vector<terrain::TerrainKey> keys;
-  for (const auto& t : spec_.terrain) keys.push_back(terrain::normalize({terrain::parse_terrain_type(t), spec_.terrain_level}));
-  return keys;
-}
+std::vector<terrain::TerrainKey> EvalTaskSource::terrain_keys() const { return task_terrain_keys(spec_); }
 
 TrainConfig load_run_config(const std::string& run_dir) {
   return load_train_config((fs::path(run_dir) / "config.yaml").string());
@@ -116,8 +105,6 @@ std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs
 
 Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {
   validate(cfg_);
-  if (cfg_.curriculum.strategy == "plr")
-    throw std::invalid_argument("curriculum.strategy 'plr' needs each episode's mean |GAE|, which herd train does not collect yet");
   curriculum::CurriculumConfig cc = cfg_.curriculum;
   cc.seed = cfg_.seed * 1000003ULL + cfg_.curriculum.seed;  // --seed moves the task draws too
   cur_ = std::make_unique<curriculum::Curriculum>(curriculum::TaskSpace(task_space_config(cfg_.tasks)), cc);
@@ -127,6 +114,9 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions());
   ppo_->init(rng_);
   env_->reset();
+  stage_log_ = std::make_unique<StageLog>(cur_->space(), cfg_.num_envs, env_->max_episode_length());
+  for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e));
+  gae_scores_ = std::make_unique<AbsGaeScores>(cfg_.num_envs);
 }
 
 Trainer::~Trainer() = default;
@@ -141,8 +131,14 @@ IterationStats Trainer::iterate() {
     const float* actions = ppo_->act(env_->observations(), nullptr, rng_);
     env_->step(actions);
     ppo_->process_env_step(env_->rewards(), env_->dones(), env_->time_outs());
+    // the stage log's EPTE-SP trackers; a finished env starts its next episode
+    for (int e = 0; e < cfg_.num_envs; ++e) {
+      const rl::StepTrace& tr = env_->trace(e);
+      stage_log_->step(e, tr, env_->rewards()[e]);
+      if (tr.done) stage_log_->start(e, env_->task(e));
+    }
     for (const rl::EpisodeRecord& r : env_->finished()) {
-      cur_->add_episode(r.task, r.reward);
+      pending_.emplace_back(t, r);  // fed to the curriculum once the rollout's GAE is known
       rew_buffer_.push_back(r.reward);
       len_buffer_.push_back(r.length);
       if (rew_buffer_.size() > 100) rew_buffer_.pop_front(), len_buffer_.pop_front();
@@ -151,9 +147,22 @@ IterationStats Trainer::iterate() {
     }
   }
   ppo_->compute_returns(env_->observations());
+  // the finished episodes with their mean |GAE| (PLR's score; logged for every strategy)
+  const rl::RolloutStorage<float>& rs = ppo_->storage();
+  gae_scores_->add_rollout(T, cfg_.num_envs, rs.returns.data(), rs.values.data(), rs.dones.data(), episode_gae_);
+  for (const auto& [t, r] : pending_) {
+    const double g = episode_gae_[size_t(t) * cfg_.num_envs + r.env];
+    if (!std::isfinite(g))
+      throw std::logic_error(fmt::format("env {} finished an episode at step {} but the rollout has no done there", r.env, t));
+    cur_->add_episode(r.task, r.reward, g);
+  }
+  pending_.clear();
   const auto t1 = clock::now();
   st.ppo = ppo_->update(rng_);
-  cur_->end_iteration();
+  used_dist_ = cur_->distribution();
+  st.stage_closed = cur_->end_iteration();
+  if (st.stage_closed) stage_log_->end_stage(*cur_, used_dist_);
+  st.success_rate = stage_log_->success_rate();
   const auto t2 = clock::now();
   st.iteration = ppo_->iteration();
   st.collection_s = std::chrono::duration<double>(t1 - t0).count();
@@ -199,6 +208,9 @@ void Trainer::save(const std::string& path) const {
   }
   put_section(blob, buf);
   put_section(blob, env_->save_state());
+  // later sections (a checkpoint without them loads with fresh |GAE| sums and stage log)
+  put_section(blob, gae_scores_->save_state());
+  put_section(blob, stage_log_->save_state());
   rl::save_checkpoint(path, *ppo_, blob);
 }
 
@@ -219,6 +231,16 @@ void Trainer::load(const std::string& path) {
       rew_buffer_.push_back(p[0]), len_buffer_.push_back(p[1]);
     }
     env_->load_state(get_section(blob, at, path, "the env state"));
+    if (at < blob.size()) {
+      gae_scores_->load_state(get_section(blob, at, path, "the |GAE| scores"));
+      stage_log_->load_state(get_section(blob, at, path, "the stage log"));
+    } else {
+      // an older checkpoint: the open episodes' trackers restart at their current task
+      *gae_scores_ = AbsGaeScores(cfg_.num_envs);
+      *stage_log_ = StageLog(cur_->space(), cfg_.num_envs, env_->max_episode_length());
+      for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e));
+    }
+    if (at != blob.size()) throw std::runtime_error(path + ": unexpected bytes after the checkpoint's user blob sections");
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
@@ -342,7 +364,12 @@ std::string train(const TrainOptions& opt) {
   if (!cfg.run_name.empty()) name += "_" + cfg.run_name;
   fs::path dir = fs::path(opt.logs_root) / cfg.experiment_name / name;
   for (int k = 1; fs::exists(dir); ++k) dir = fs::path(opt.logs_root) / cfg.experiment_name / (name + "_" + std::to_string(k));
+  if (!opt.run_dir.empty()) {
+    dir = opt.run_dir;
+    if (fs::exists(dir) && !fs::is_empty(dir)) throw std::invalid_argument("run folder " + dir.string() + " exists and is not empty");
+  }
   fs::create_directories(dir);
+  tr.stage_log().open(dir.string());
   {
     std::ofstream f(dir / "config.yaml");
     f << "# resolved config of this run (herd train)\n";
@@ -377,6 +404,9 @@ std::string train(const TrainOptions& opt) {
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double eta = total / double(s.iteration - first) * double(last - s.iteration);
     if (opt.out) print_block(*opt.out, s, last, total, eta, steps);
+    if (opt.out && s.stage_closed)
+      *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
+               << fmt::format("{:.3f}", s.success_rate) << "\n";
     if (s.iteration % cfg.save_interval == 0 || s.iteration == last)
       tr.save((dir / fmt::format("model_{}.ckpt", s.iteration)).string());
   }

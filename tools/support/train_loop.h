@@ -23,6 +23,7 @@
 #include "sim/model.h"
 #include "terrain/layout.h"
 #include "tools/support/config.h"
+#include "tools/support/stage_log.h"
 
 namespace tools {
 
@@ -59,6 +60,8 @@ struct IterationStats {
   bool has_episodes = false;
   std::array<double, rl::kNumRewardTerms> episode_terms{};  // mean over this iteration's episodes / episode_length_s
   int episodes = 0;              // finished in this iteration
+  bool stage_closed = false;     // a curriculum stage closed at this iteration (stage_log rows written)
+  double success_rate = 0.0;     // StageLog::success_rate() after the last closed stage
 };
 
 // the model, terrain, curriculum, task and PPO of a config, built once
@@ -79,6 +82,7 @@ class Trainer {
   rl::Ppo<float>& ppo() { return *ppo_; }
   rl::Locomotion& env() { return *env_; }
   curriculum::Curriculum& curriculum() { return *cur_; }
+  StageLog& stage_log() { return *stage_log_; }
 
  private:
   TrainConfig cfg_;
@@ -90,6 +94,10 @@ class Trainer {
   std::unique_ptr<rl::Ppo<float>> ppo_;
   rl::Rng rng_;
   std::deque<double> rew_buffer_, len_buffer_;  // the last 100 episodes (rsl_rl's rewbuffer / lenbuffer)
+  std::unique_ptr<StageLog> stage_log_;           // per-stage logs (stage_log.h)
+  std::unique_ptr<AbsGaeScores> gae_scores_;      // PLR's per-episode mean |GAE|
+  std::vector<std::pair<int, rl::EpisodeRecord>> pending_;  // this rollout's finished episodes, by step
+  std::vector<double> episode_gae_, used_dist_;   // scratch: per (t, env) episode |GAE|; c_j in use
 };
 
 // everything `herd train` takes
@@ -100,6 +108,7 @@ struct TrainOptions {
   std::string load_run;       // run folder name under logs/<experiment>/ ("" or "-1": the latest)
   int checkpoint = -1;        // -1: the latest model_<it>.ckpt
   std::ostream* out = nullptr;  // console (nullptr: none)
+  std::string run_dir;        // the run folder to create ("": logs/<experiment>/<timestamp>[_<run_name>])
 };
 
 // the run folder; returns its path

@@ -2,6 +2,8 @@
 // contents; find_run / find_checkpoint.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -101,6 +103,87 @@ TEST(TrainLoop, RunFolderContents) {
   const std::string dir2 = tools::train(opt);
   EXPECT_NE(dir2, dir);
   EXPECT_TRUE(fs::exists(fs::path(dir2) / "model_2.ckpt"));
+}
+
+// PLR gets each finished episode's mean |GAE|: after a stage with episodes the |GAE| statistics have
+// estimates for exactly the tasks that finished episodes, positive and finite, and the distribution
+// follows them (softmax of S / beta with the floor)
+TEST(TrainLoop, PlrReceivesAbsGaeScores) {
+  tools::TrainConfig cfg = tiny();
+  cfg.curriculum.strategy = "plr";
+  cfg.curriculum.floor = 0.0;
+  tools::Trainer tr(cfg);
+  // 0.3 s episodes are 15 steps: every env finishes one within 2 iterations of 8 steps
+  for (int i = 0; i < 2; ++i) tr.iterate();
+  const curriculum::Curriculum& cur = tr.curriculum();
+  const curriculum::TaskStats& g = cur.gae_scores();
+  const curriculum::TaskStats& r = cur.rewards();
+  int seen = 0;
+  for (int t = 0; t < cur.space().num_tasks(); ++t) {
+    EXPECT_EQ(g.has_estimate(t), r.has_estimate(t)) << t;
+    EXPECT_EQ(g.total_count(t), r.total_count(t)) << t;
+    if (!g.has_estimate(t)) continue;
+    ++seen;
+    EXPECT_TRUE(std::isfinite(g.estimate(t)));
+    EXPECT_GT(g.estimate(t), 0.0) << t;
+  }
+  EXPECT_GT(seen, 0);
+  // the distribution is the softmax of the scores (beta 1, no floor), so it is not uniform
+  const std::vector<double> s = cur.scores();
+  double z = 0.0, mx = *std::max_element(s.begin(), s.end());
+  for (double x : s) z += std::exp(x - mx);
+  for (int t = 0; t < cur.space().num_tasks(); ++t) EXPECT_NEAR(cur.distribution()[t], std::exp(s[t] - mx) / z, 1e-12) << t;
+}
+
+// a PLR run resumed from a checkpoint equals the uninterrupted one, open episodes' |GAE| sums and
+// the stage log included
+TEST(TrainLoop, PlrResumeEqualsAnUninterruptedRun) {
+  tools::TrainConfig cfg = tiny();
+  cfg.curriculum.strategy = "plr";
+  const std::string ckpt = testing::TempDir() + "/herd_resume_plr.ckpt";
+  tools::Trainer a(cfg);
+  a.iterate();  // mid-episode: the |GAE| sums and trackers are open
+  a.save(ckpt);
+  for (int i = 0; i < 3; ++i) a.iterate();
+  tools::Trainer b(cfg);
+  b.load(ckpt);
+  for (int i = 0; i < 3; ++i) b.iterate();
+  EXPECT_EQ(a.curriculum().save_state(), b.curriculum().save_state());
+  EXPECT_EQ(a.stage_log().save_state(), b.stage_log().save_state());
+  // the comparison can fail: another seed's curriculum differs
+  tools::TrainConfig other = cfg;
+  other.seed = 5;
+  tools::Trainer d(other);
+  for (int i = 0; i < 4; ++i) d.iterate();
+  EXPECT_NE(d.curriculum().save_state(), a.curriculum().save_state());
+}
+
+// the run folder's per-stage logs: a header and one row per task and stage
+TEST(TrainLoop, StageLogFiles) {
+  const std::string logs = testing::TempDir() + "/herd_logs_stage_files";
+  fs::remove_all(logs);
+  tools::TrainOptions opt;
+  opt.cfg = tiny();
+  opt.cfg.max_iterations = 3;
+  opt.logs_root = logs;
+  opt.run_dir = logs + "/exact_folder";
+  const std::string dir = tools::train(opt);
+  EXPECT_EQ(dir, opt.run_dir);
+  std::ifstream f(fs::path(dir) / "curriculum.csv");
+  std::string l;
+  int rows = 0;
+  std::getline(f, l);
+  EXPECT_EQ(l.rfind("iteration,stage,task,probability,", 0), 0u) << l;
+  while (std::getline(f, l)) ++rows;
+  EXPECT_EQ(rows, 3 * 8);  // stage_length 1, 8 tasks
+  std::ifstream st(fs::path(dir) / "stages.csv");
+  rows = 0;
+  std::getline(st, l);
+  EXPECT_EQ(l, "iteration,stage,episodes,tasks_seen,success_rate,success_rate_seen,mean_reward");
+  while (std::getline(st, l)) ++rows;
+  EXPECT_EQ(rows, 3);
+  // a non-empty run folder is refused
+  EXPECT_THROW(tools::train(opt), std::invalid_argument);
 }
 
 }  // namespace

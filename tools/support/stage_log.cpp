@@ -1,0 +1,235 @@
+// Per-stage training logs and PLR's per-episode |GAE| (see stage_log.h).
+#include "tools/support/stage_log.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+namespace tools {
+
+namespace {
+
+// length-prefixed little blocks of plain values (the checkpoint sections of this file)
+template <class T>
+void put_vec(std::string& out, const std::vector<T>& v) {
+  const uint64_t n = v.size();
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  if (n) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+}
+
+template <class T>
+std::vector<T> get_vec(const std::string& blob, size_t& at, size_t expected, const char* what) {
+  uint64_t n = 0;
+  if (at + sizeof n > blob.size()) throw std::runtime_error(std::string("truncated before ") + what);
+  std::memcpy(&n, blob.data() + at, sizeof n);
+  at += sizeof n;
+  if (n != expected)
+    throw std::runtime_error(std::string(what) + ": " + std::to_string(n) + " entries, this run has " + std::to_string(expected));
+  if (n * sizeof(T) > blob.size() - at) throw std::runtime_error(std::string("truncated in ") + what);
+  std::vector<T> v(n);
+  if (n) std::memcpy(v.data(), blob.data() + at, n * sizeof(T));
+  at += n * sizeof(T);
+  return v;
+}
+
+void check_finite(const std::vector<double>& v, const char* what) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) throw std::runtime_error(fmt::format("{} entry {} = {} is not finite", what, i, v[i]));
+}
+
+std::string field(double x) { return fmt::format("{:.9g}", x); }
+
+}  // namespace
+
+// ---- PLR's score ----
+
+AbsGaeScores::AbsGaeScores(int num_envs) : sum_(num_envs, 0.0), count_(num_envs, 0) {}
+
+void AbsGaeScores::add_rollout(int T, int N, const float* returns, const float* values, const float* dones,
+                               std::vector<double>& episode_mean) {
+  if (N != static_cast<int>(sum_.size()))
+    throw std::invalid_argument(fmt::format("|GAE| scores: a rollout of {} envs, the scores track {}", N, sum_.size()));
+  episode_mean.assign(size_t(T) * N, std::numeric_limits<double>::quiet_NaN());
+  for (int t = 0; t < T; ++t)
+    for (int n = 0; n < N; ++n) {
+      const size_t i = size_t(t) * N + n;
+      const double a = std::abs(double(returns[i]) - double(values[i]));
+      if (!std::isfinite(a)) throw std::invalid_argument(fmt::format("|GAE| scores: advantage of env {} at step {} is {}", n, t, a));
+      sum_[n] += a;
+      count_[n] += 1;
+      if (dones[i] > 0.5f) {
+        episode_mean[i] = sum_[n] / double(count_[n]);
+        sum_[n] = 0.0;
+        count_[n] = 0;
+      }
+    }
+}
+
+std::string AbsGaeScores::save_state() const {
+  std::string out;
+  put_vec(out, sum_);
+  put_vec(out, count_);
+  return out;
+}
+
+void AbsGaeScores::load_state(const std::string& blob) {
+  size_t at = 0;
+  std::vector<double> sum = get_vec<double>(blob, at, sum_.size(), "|GAE| sums");
+  std::vector<int64_t> count = get_vec<int64_t>(blob, at, count_.size(), "|GAE| counts");
+  if (at != blob.size()) throw std::runtime_error("|GAE| scores: unexpected bytes at the end");
+  for (size_t i = 0; i < sum.size(); ++i)
+    if (!std::isfinite(sum[i]) || sum[i] < 0 || count[i] < 0)
+      throw std::runtime_error(fmt::format("|GAE| scores: env {} has sum {} over {} steps", i, sum[i], count[i]));
+  sum_ = std::move(sum);
+  count_ = std::move(count);
+}
+
+// ---- the stage log ----
+
+StageLog::StageLog(const curriculum::TaskSpace& space, int num_envs, int episode_length)
+    : num_tasks_(space.num_tasks()),
+      episode_length_(episode_length),
+      trackers_(num_envs),
+      count_(num_tasks_, 0),
+      reward_(num_tasks_, 0.0),
+      epte_vx_(num_tasks_, 0.0),
+      epte_wz_(num_tasks_, 0.0),
+      alive_(num_tasks_, 0.0),
+      status_(num_tasks_, -1) {}
+
+void StageLog::start(int env, int task) { trackers_.at(env).reset(task); }
+
+void StageLog::step(int env, const rl::StepTrace& t, double reward) {
+  curriculum::EpisodeTracker& tr = trackers_.at(env);
+  // the terminating step is not alive (curriculum/metrics.h: k_f steps are fed)
+  if (!t.terminated) tr.add_step(t.command[0], t.lin_vel_b[0], t.command[2], t.ang_vel_b[2], reward);
+  if (!t.done) return;
+  const curriculum::EpisodeResult r = tr.finish(episode_length_);
+  count_[r.task] += 1;
+  reward_[r.task] += r.reward;
+  epte_vx_[r.task] += r.epte_vx;
+  epte_wz_[r.task] += r.epte_wz;
+  alive_[r.task] += r.alive_steps;
+}
+
+void StageLog::open(const std::string& dir) {
+  const auto path = std::filesystem::path(dir);
+  tasks_csv_.open(path / "curriculum.csv");
+  stages_csv_.open(path / "stages.csv");
+  if (!tasks_csv_ || !stages_csv_) throw std::runtime_error("cannot write curriculum.csv / stages.csv in " + dir);
+  tasks_csv_ << "iteration,stage,task,probability,episodes,mean_reward,estimate,score,epte_sp_vx,epte_sp_wz,"
+                "mean_alive_steps,success\n";
+  stages_csv_ << "iteration,stage,episodes,tasks_seen,success_rate,success_rate_seen,mean_reward\n";
+}
+
+void StageLog::end_stage(const curriculum::Curriculum& cur, const std::vector<double>& used) {
+  const std::vector<double> score = cur.scores();
+  const curriculum::TaskStats& est = cur.rewards();
+  long episodes = 0, seen = 0, seen_success = 0;
+  double reward_sum = 0.0;
+  std::string rows;
+  for (int t = 0; t < num_tasks_; ++t) {
+    const int64_t n = count_[t];
+    std::string ep = ",,,";  // epte_sp_vx, epte_sp_wz, mean_alive_steps, success
+    if (n > 0) {
+      // the task's success on its means, as curriculum::MetricsAggregator judges a task
+      const curriculum::SuccessConfig sc;
+      const double vx = epte_vx_[t] / n, wz = epte_wz_[t] / n, alive = alive_[t] / n;
+      const bool ok = alive > sc.min_alive_steps && vx < sc.max_epte && wz < sc.max_epte;
+      status_[t] = ok ? 1 : 0;
+      episodes += n;
+      seen += 1;
+      seen_success += ok;
+      reward_sum += reward_[t];
+      ep = fmt::format("{},{},{},{}", field(vx), field(wz), field(alive), ok ? 1 : 0);
+    }
+    if (tasks_csv_.is_open()) {
+      rows += fmt::format("{},{},{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), t, field(used.at(t)), n,
+                          n > 0 ? field(reward_[t] / n) : "", est.has_estimate(t) ? field(est.estimate(t)) : "",
+                          field(score.at(t)), ep);
+    }
+  }
+  long success = 0;
+  for (int8_t s : status_) success += s == 1;
+  success_rate_ = double(success) / num_tasks_;
+  last_episodes_ = episodes;
+  if (tasks_csv_.is_open()) {
+    tasks_csv_ << rows << std::flush;
+    stages_csv_ << fmt::format("{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), episodes, seen, field(success_rate_),
+                               seen ? field(double(seen_success) / seen) : "", episodes ? field(reward_sum / episodes) : "")
+                << std::flush;
+  }
+  std::fill(count_.begin(), count_.end(), 0);
+  std::fill(reward_.begin(), reward_.end(), 0.0);
+  std::fill(epte_vx_.begin(), epte_vx_.end(), 0.0);
+  std::fill(epte_wz_.begin(), epte_wz_.end(), 0.0);
+  std::fill(alive_.begin(), alive_.end(), 0.0);
+}
+
+std::string StageLog::save_state() const {
+  std::string out;
+  std::vector<int64_t> tasks, steps;
+  std::vector<double> sums;
+  for (const auto& tr : trackers_) {
+    const curriculum::EpisodeTracker::Raw r = tr.raw();
+    tasks.push_back(r.task);
+    steps.push_back(r.vx_steps), steps.push_back(r.wz_steps);
+    sums.push_back(r.vx_sum), sums.push_back(r.wz_sum), sums.push_back(r.reward);
+  }
+  put_vec(out, tasks);
+  put_vec(out, steps);
+  put_vec(out, sums);
+  put_vec(out, count_);
+  put_vec(out, reward_);
+  put_vec(out, epte_vx_);
+  put_vec(out, epte_wz_);
+  put_vec(out, alive_);
+  put_vec(out, status_);
+  const std::vector<double> last = {success_rate_, double(last_episodes_)};
+  put_vec(out, last);
+  return out;
+}
+
+void StageLog::load_state(const std::string& blob) {
+  const size_t E = trackers_.size(), N = num_tasks_;
+  size_t at = 0;
+  const auto tasks = get_vec<int64_t>(blob, at, E, "stage log: tracker tasks");
+  const auto steps = get_vec<int64_t>(blob, at, 2 * E, "stage log: tracker steps");
+  const auto sums = get_vec<double>(blob, at, 3 * E, "stage log: tracker sums");
+  auto count = get_vec<int64_t>(blob, at, N, "stage log: episode counts");
+  auto reward = get_vec<double>(blob, at, N, "stage log: reward sums");
+  auto vx = get_vec<double>(blob, at, N, "stage log: EPTE-SP v_x sums");
+  auto wz = get_vec<double>(blob, at, N, "stage log: EPTE-SP w_z sums");
+  auto alive = get_vec<double>(blob, at, N, "stage log: alive step sums");
+  auto status = get_vec<int8_t>(blob, at, N, "stage log: task statuses");
+  const auto last = get_vec<double>(blob, at, 2, "stage log: last stage");
+  if (at != blob.size()) throw std::runtime_error("stage log: unexpected bytes at the end");
+  for (const auto* v : {&reward, &vx, &wz, &alive}) check_finite(*v, "stage log: a sum");
+  for (size_t t = 0; t < N; ++t)
+    if (count[t] < 0 || status[t] < -1 || status[t] > 1)
+      throw std::runtime_error(fmt::format("stage log: task {} has count {} and status {}", t, count[t], int(status[t])));
+  std::vector<curriculum::EpisodeTracker> trackers(E);
+  try {
+    for (size_t e = 0; e < E; ++e) {
+      if (tasks[e] < 0 || tasks[e] >= int64_t(N)) throw std::invalid_argument(fmt::format("task {}", tasks[e]));
+      trackers[e].restore({int(tasks[e]), sums[3 * e], sums[3 * e + 1], sums[3 * e + 2], int(steps[2 * e]), int(steps[2 * e + 1])});
+    }
+  } catch (const std::invalid_argument& ex) {
+    throw std::runtime_error(std::string("stage log: a tracker: ") + ex.what());
+  }
+  trackers_ = std::move(trackers);
+  count_ = std::move(count);
+  reward_ = std::move(reward);
+  epte_vx_ = std::move(vx);
+  epte_wz_ = std::move(wz);
+  alive_ = std::move(alive);
+  status_ = std::move(status);
+  success_rate_ = last[0];
+  last_episodes_ = long(last[1]);
+}
+
+}  // namespace tools
