@@ -104,10 +104,19 @@ def band(ax, x, ys, method):
         ax.fill_between(x, lo, hi, color=COLORS.get(method), alpha=0.2, lw=0)
 
 
+def short_names(names):
+    """Task names without the tokens every task shares (experiment B: only the terrain type)."""
+    common = set(names[0].split(" "))
+    for n in names[1:]:
+        common &= set(n.split(" "))
+    out = [" ".join(tok for tok in n.split(" ") if tok not in common) for n in names]
+    return [o if o else n for o, n in zip(out, names)]
+
+
 def groups_of(names):
     """Panels: each task (<= MAX_PANELS tasks) or the tasks grouped by their first name token."""
     if len(names) <= MAX_PANELS:
-        return [(n, [t]) for t, n in enumerate(names)]
+        return [("%d: %s" % (t, n), [t]) for t, n in enumerate(short_names(names))]
     order, members = [], {}
     for t, n in enumerate(names):
         key = n.split(" ")[0]
@@ -121,9 +130,13 @@ def groups_of(names):
 def panel_grid(n):
     cols = min(4, n)
     rows = int(math.ceil(n / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False, sharex=True)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
     for k in range(n, rows * cols):
         axes.flat[k].set_visible(False)
+    # the x label on the lowest panel of each column
+    for k in range(n):
+        if k + cols >= n:
+            axes.flat[k].set_xlabel("iteration")
     return fig, axes
 
 
@@ -149,8 +162,6 @@ def plot_rewards(out, exp, data, names):
             band(ax, x, [mean_over(ffill(r["reward"][:n]), tasks) for r in runs], m)
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("iteration")
     for ax in axes[:, 0]:
         ax.set_ylabel("episodic reward")
     axes.flat[0].legend(fontsize=8)
@@ -165,7 +176,8 @@ def plot_rewards(out, exp, data, names):
 def plot_heatmaps(out, exp, data, names):
     methods = list(data)
     panel_h = 2.2 if len(names) <= MAX_PANELS else 3.5
-    fig, axes = plt.subplots(len(methods), 1, figsize=(10, 1.0 + panel_h * len(methods)), squeeze=False)
+    fig, axes = plt.subplots(len(methods), 1, figsize=(10, 1.0 + panel_h * len(methods)), squeeze=False,
+                             constrained_layout=True)
     vmax = 0.0
     mats = {}
     for m, runs in data.items():
@@ -184,7 +196,7 @@ def plot_heatmaps(out, exp, data, names):
         ax.set_title("%s (mean over %d seed%s)" % (LABELS.get(m, m), len(data[m]), "s" if len(data[m]) > 1 else ""), fontsize=9)
         if len(names) <= MAX_PANELS:
             ax.set_yticks(range(len(names)))
-            ax.set_yticklabels([str(t) for t in range(len(names))], fontsize=7)
+            ax.set_yticklabels(["%d: %s" % (t, n) for t, n in enumerate(short_names(names))], fontsize=7)
     axes[-1, 0].set_xlabel("iteration")
     fig.colorbar(im, ax=axes[:, 0].tolist(), label="sampling probability")
     fig.suptitle("%s: task-sampling distribution" % exp)

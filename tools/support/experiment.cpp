@@ -220,22 +220,29 @@ ExperimentResult run_experiment(const ExperimentOptions& o) {
       const fs::path tmp_log = root / (cfg.run_name + ".train.log");
       std::ofstream log(tmp_log);
       if (!log) throw std::runtime_error("cannot write " + tmp_log.string());
+      // every line to train.log; to the console every line (--verbose) or the stage summaries only
       struct Tee : std::streambuf {
-        std::streambuf *a = nullptr, *b = nullptr;
+        std::streambuf* log = nullptr;
+        std::ostream* console = nullptr;
+        bool all = false;
+        std::string prefix, line;
         int overflow(int c) override {
           if (c == EOF) return 0;
-          a->sputc(char(c));
-          if (b) b->sputc(char(c));
+          log->sputc(char(c));
+          if (c != '\n') {
+            line += char(c);
+            return c;
+          }
+          if (console && (all || line.rfind("curriculum stage", 0) == 0)) *console << prefix << line << "\n" << std::flush;
+          line.clear();
           return c;
         }
-        int sync() override {
-          a->pubsync();
-          if (b) b->pubsync();
-          return 0;
-        }
+        int sync() override { return log->pubsync(); }
       } tee;
-      tee.a = log.rdbuf();
-      tee.b = o.verbose && out ? out->rdbuf() : nullptr;
+      tee.log = log.rdbuf();
+      tee.console = out;
+      tee.all = o.verbose;
+      tee.prefix = fmt::format("  {} seed {}: ", r.method, r.seed);
       std::ostream both(&tee);
       TrainOptions topt;
       topt.cfg = cfg;

@@ -322,7 +322,8 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
 std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run) {
   const fs::path exp = fs::path(logs_root) / experiment;
   if (!load_run.empty() && load_run != "-1") {
-    const fs::path p = fs::path(load_run).is_absolute() ? fs::path(load_run) : exp / load_run;
+    // a run folder name under logs/<experiment>/, or a path to a run folder
+    const fs::path p = fs::path(load_run).is_absolute() || fs::is_directory(load_run) ? fs::path(load_run) : exp / load_run;
     if (!fs::is_directory(p)) throw std::invalid_argument("--load_run " + load_run + ": no run folder " + p.string());
     return p.string();
   }
