@@ -18,16 +18,8 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
-  rewards:  # the paper's weights (SPEC §4), each term times the policy dt 0.02
-    track_lin_vel_xy_exp: 1.0
-    track_ang_vel_z_exp: 0.5
-    lin_vel_z_l2: 4.0
-    ang_vel_xy_l2: 0.05
-    joint_motion_l2: 0.001
-    dof_torques_l2: 0.00002
-    action_rate_l2: 0.25
-    undesired_contacts: 0.001
-    feet_air_time: 2.0
+  # the reward weights are rl/locomotion.h's defaults (RewardWeights: SPEC §4, each term times the
+  # policy dt 0.02), as in exp_b_terrains and exp_c_scaled
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}
