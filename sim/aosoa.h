@@ -40,4 +40,29 @@ inline void get_lane(const Params<Lane>& block, int lane, Params<float>& p) {
   p.kd = block.kd[lane];
 }
 
+// lane `lane` of a contact slot <- the scalar slot (every field, the inactive ones too)
+inline void set_lane(Contact<Lane>& block, int lane, const Contact<float>& c) {
+  block.p.x.set(lane, c.p.x), block.p.y.set(lane, c.p.y), block.p.z.set(lane, c.p.z);
+  block.n.x.set(lane, c.n.x), block.n.y.set(lane, c.n.y), block.n.z.set(lane, c.n.z);
+  block.depth.set(lane, c.depth);
+  block.body.set(lane, c.body);
+  block.geom.set(lane, c.geom);
+  block.active.set(lane, c.active);
+}
+
+inline void get_lane(const Contact<Lane>& block, int lane, Contact<float>& c) {
+  c.p = {block.p.x[lane], block.p.y[lane], block.p.z[lane]};
+  c.n = {block.n.x[lane], block.n.y[lane], block.n.z[lane]};
+  c.depth = block.depth[lane];
+  c.body = block.body[lane];
+  c.geom = block.geom[lane];
+  c.active = block.active[lane];
+}
+
+// lane `lane` of a pose <- the scalar pose, and back
+inline void get_lane(const Pose<Lane>& block, int lane, Pose<float>& x) {
+  for (int i = 0; i < 9; ++i) x.R.m[i] = block.R.m[i][lane];
+  x.p = {block.p.x[lane], block.p.y[lane], block.p.z[lane]};
+}
+
 }  // namespace sim

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sim/collision_fcl.h"
+#include "sim/collision_lane.h"
 
 namespace sim {
 
@@ -264,5 +265,58 @@ template void detect_contacts<double>(const Model&, const ContactLayout&, const 
                                       const Kinematics<double>&, const Heightfield&, Contact<double>*);
 template void detect_contacts<float>(const Model&, const ContactLayout&, const ContactParams&, CollisionWorkspace&,
                                      const Kinematics<float>&, const Heightfield&, Contact<float>*);
+
+// ---- lanes (sim/collision_lane.h): the sphere fast path for a block, lane l on its own field ----
+
+namespace {
+template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
+}  // namespace
+
+// sphere_heightfield_contact<float> per lane, with the lane-specific steps (block indices, the
+// field's origin, the corner heights, the inside/below test) done per lane on that lane's field
+// and the triangle folding in lanes: the same float operations in the same order as the scalar path
+void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
+                                      const Lane& margin, Contact<Lane>& out) {
+  using S = Lane;
+  const int nv = cells + 1;
+  S h[(kMaxSphereCells + 1) * (kMaxSphereCells + 1)];
+  S x0, y0, sres;
+  Mask<S> below;
+  const S lo_x = c.x - r - margin, lo_y = c.y - r - margin;
+  for (int l = 0; l < kLaneWidth; ++l) {
+    const Heightfield& f = *hf[l];
+    const double res = f.res(), inv_res = 1.0 / res;
+    const int i0 = block_start(double(lo_x[l]), f.origin_x(), inv_res, f.nx() - 1, cells);
+    const int j0 = block_start(double(lo_y[l]), f.origin_y(), inv_res, f.ny() - 1, cells);
+    for (int b = 0; b < nv; ++b)
+      for (int a = 0; a < nv; ++a) h[b * nv + a].set(l, f.at(i0 + a, j0 + b));
+    x0.set(l, float(f.origin_x() + i0 * res));
+    y0.set(l, float(f.origin_y() + j0 * res));
+    sres.set(l, float(res));
+    below.set(l, c.z[l] < f.height(c.x[l], c.y[l]));
+  }
+  const S z0 = h[0];
+  const Vec3<S> q{c.x - x0, c.y - y0, c.z - z0};
+  Closest<S> best{S(1e30), zero3<S>(), Vec3<S>{S(0), S(0), S(1)}};
+  for (int b = 0; b < cells; ++b)
+    for (int a = 0; a < cells; ++a) {
+      const S xa = S(a) * sres, xb = S(a + 1) * sres, ya = S(b) * sres, yb = S(b + 1) * sres;
+      const Vec3<S> v00{xa, ya, h[b * nv + a] - z0}, v10{xb, ya, h[b * nv + a + 1] - z0};
+      const Vec3<S> v01{xa, yb, h[(b + 1) * nv + a] - z0}, v11{xb, yb, h[(b + 1) * nv + a + 1] - z0};
+      fold_triangle(v00, v10, v11, q, best);  // T0
+      fold_triangle(v00, v11, v01, q, best);  // T1
+    }
+  const S dist = sqrt(best.d2);
+  const S sign = select(below, S(-1), S(1));
+  const Vec3<S> away = q - best.p;
+  const S inv = S(1) / max(dist, tiny<S>());
+  const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
+  out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
+  out.depth = r - sign * dist;
+  out.p = {best.p.x + x0, best.p.y + y0, best.p.z + z0};
+  out.active = out.depth > -margin;
+}
+
+template Pose<Lane> geom_pose<Lane>(const Model&, const Kinematics<Lane>&, int);
 
 }  // namespace sim

@@ -14,6 +14,26 @@
 
 namespace sim {
 
+// the body id type of a slot over S: int for the scalar paths; a lane type holds one id per lane
+// (a block's shared body slots hold different bodies in different lanes), see sim/lane.h
+template <class S>
+struct BodyIdOf {
+  using type = int;
+};
+template <class S>
+using BodyId = typename BodyIdOf<S>::type;
+
+// the int id's queries; a lane id type overloads them lane-wise (sim/lane.h). -1 is "no body".
+inline bool any_body(int b) { return b >= 0; }   // some lane holds a body
+inline bool all_body(int b) { return b >= 0; }   // every lane holds a body
+inline bool has_body(int b) { return b >= 0; }   // the mask of the lanes holding a body
+inline bool is_body(int b, int x) { return b == x; }  // the mask of the lanes holding body x
+// f(body, mask) once per distinct body id >= 0 present, with the mask of the lanes holding it
+template <class F>
+inline void for_each_body(int b, F&& f) {
+  if (b >= 0) f(b, true);
+}
+
 // detection settings (part of the simulation config)
 struct ContactParams {
   double margin = 0.01;  // m: contacts are generated while the gap is below this (speculative)
@@ -26,8 +46,8 @@ struct Contact {
   Vec3<S> p;       // contact point on the terrain surface, world frame
   Vec3<S> n;       // unit normal, world frame, from the terrain toward the body
   S depth;         // penetration along n, m: > 0 penetrating, < 0 a gap within the margin
-  int body = -1;   // moving body of the primitive (-1: slot empty)
-  int geom = -1;   // geom id of the primitive
+  BodyId<S> body = BodyId<S>(-1);  // moving body of the primitive (-1: slot empty), per lane
+  BodyId<S> geom = BodyId<S>(-1);  // geom id of the primitive, per lane
   Mask<S> active;  // slot holds a contact
 };
 

@@ -53,6 +53,37 @@ void tangent_basis(const Vec3<S>& n, Vec3<S>& t1, Vec3<S>& t2) {
   t2 = cross(n, t1);
 }
 
+namespace {
+
+// the bodies on the path from a slot's body to the base, and the test "is body i on it" (joint i - 1
+// moves body i). The int form walks the parent chain; the lane form holds one bit set per lane
+// (bit i: body i on the path of that lane's body; Engine checks nbody <= 32)
+inline int path_set(const Model&, int body) { return body; }
+inline bool on_path(const Model& m, int body, int i) {
+  int j = body;
+  while (j > i) j = m.body_parent[j];
+  return j == i;
+}
+inline LaneInt path_set(const Model& m, const LaneInt& body) {
+  LaneInt bits(0);
+  for (int l = 0; l < kLaneWidth; ++l) {
+    std::uint32_t b = 0;
+    for (int j = body[l]; j > 0; j = m.body_parent[j]) b |= std::uint32_t(1) << j;
+    bits.set(l, int(b));
+  }
+  return bits;
+}
+inline LaneMask on_path(const Model&, const LaneInt& bits, int i) {
+  return to_lane_mask((bits.v & LaneInt::V(1 << i)) != 0);
+}
+
+template <class S>
+inline Vec3<S> select3(const Mask<S>& k, const Vec3<S>& a, const Vec3<S>& b) {
+  return {select(k, a.x, b.x), select(k, a.y, b.y), select(k, a.z, b.z)};
+}
+
+}  // namespace
+
 template <class S>
 void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* c, int nslot, Vec3<S>* t1,
                       Vec3<S>* t2, S* J) {
@@ -63,7 +94,9 @@ void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* 
     for (int r = 0; r < 3; ++r)
       for (int i = 0; i < nv; ++i) row[r][i] = S(0);
     tangent_basis(c[s].n, t1[s], t2[s]);
-    if (c[s].body < 0) continue;  // an empty slot has no body (an int, not an S value)
+    if (!any_body(c[s].body)) continue;  // an empty slot has no body (an int, not an S value)
+    // lanes without a body keep zero rows (+0, as the scalar path's skipped slot)
+    const Mask<S> hb = has_body(c[s].body);
     // directions masked by the slot's activity
     const S on = select(c[s].active, S(1), S(0));
     const Vec3<S> d[3] = {on * c[s].n, on * t1[s], on * t2[s]};
@@ -71,17 +104,22 @@ void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* 
     const Vec3<S> r = p - X0.p;
     for (int q = 0; q < 3; ++q) {
       // base: linear (world) d, angular (base frame) R^T (r x d)
-      Vec3<S> ang = mul_t(X0.R, cross(r, d[q]));
-      row[q][0] = d[q].x, row[q][1] = d[q].y, row[q][2] = d[q].z;
+      const Vec3<S> lin = select3<S>(hb, d[q], zero3<S>());
+      const Vec3<S> ang = select3<S>(hb, mul_t(X0.R, cross(r, d[q])), zero3<S>());
+      row[q][0] = lin.x, row[q][1] = lin.y, row[q][2] = lin.z;
       row[q][3] = ang.x, row[q][4] = ang.y, row[q][5] = ang.z;
     }
-    // the joints on the path from the body to the base
-    for (int i = c[s].body; i > 0; i = m.body_parent[i]) {
+    // the joints on the path from the body to the base (per lane: the lane's body)
+    const auto path = path_set(m, c[s].body);
+    for (int i = m.nbody - 1; i > 0; --i) {
+      const Mask<S> on_i = on_path(m, path, i);
+      if (none_of(on_i)) continue;  // an int test: no lane's body has joint i on its path
       const Pose<S>& Xi = k.X_world[i];
       const Vec3<S> a = Xi.R * k.tree.axis[i];
       const Vec3<S> po = p - Xi.p;
       const bool prismatic = k.tree.type[i] == JointType::Prismatic;
-      for (int q = 0; q < 3; ++q) row[q][5 + i] = prismatic ? dot(a, d[q]) : dot(a, cross(po, d[q]));
+      for (int q = 0; q < 3; ++q)
+        row[q][5 + i] = select(on_i, prismatic ? dot(a, d[q]) : dot(a, cross(po, d[q])), S(0));
     }
   }
 }
@@ -92,7 +130,7 @@ void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact
   const int nv = m.nv, nrow = 3 * nslot;
   // MinvJt_r = M^-1 J_r^T by the tree-sparse LTDL solve (Featherstone 2008, Table 6.4)
   for (int k = 0; k < nslot; ++k) {
-    if (c[k].body < 0) continue;  // an empty slot: zero rows, never read
+    if (!any_body(c[k].body)) continue;  // an empty slot: zero rows, never read
     for (int r = 3 * k; r < 3 * k + 3; ++r) {
       S* y = MinvJt + r * nv;
       for (int i = 0; i < nv; ++i) y[i] = J[r * nv + i];
@@ -101,9 +139,9 @@ void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact
   }
   // A_rs = J_r M^-1 J_s^T (symmetric: the upper triangle, mirrored), between non-empty slots
   for (int k = 0; k < nslot; ++k) {
-    if (c[k].body < 0) continue;
+    if (!any_body(c[k].body)) continue;
     for (int l = k; l < nslot; ++l) {
-      if (c[l].body < 0) continue;
+      if (!any_body(c[l].body)) continue;
       for (int r = 3 * k; r < 3 * k + 3; ++r)
         for (int s = (l == k ? r : 3 * l); s < 3 * l + 3; ++s) {
           S a = S(0);
@@ -124,9 +162,11 @@ inline S row_velocity(const Contact<S>* c, int nslot, const S* A, const S* b, co
   S w = b[r];
   const S* a = A + r * 3 * nslot;
   for (int k = 0; k < nslot; ++k) {
-    if (c[k].body < 0) continue;
+    if (!any_body(c[k].body)) continue;
     const int j = 3 * k;
-    w = w + a[j] * lambda[j] + a[j + 1] * lambda[j + 1] + a[j + 2] * lambda[j + 2];
+    const S wk = w + a[j] * lambda[j] + a[j + 1] * lambda[j + 1] + a[j + 2] * lambda[j + 2];
+    // lanes without a body in slot k skip it (adding their +0 terms would turn a -0 into +0)
+    w = all_body(c[k].body) ? wk : select(has_body(c[k].body), wk, w);
   }
   return w;
 }
@@ -166,7 +206,7 @@ S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, c
   for (int it = 0; it < iterations; ++it) {
     change2 = S(0);
     for (int s = 0; s < nslot; ++s) {
-      if (c[s].body < 0) continue;  // empty slot (an int, not an S value): impulse stays 0
+      if (!any_body(c[s].body)) continue;  // empty slot (an int, not an S value): impulse stays 0
       const Mask<S> on = c[s].active;
       const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
       // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
@@ -225,10 +265,14 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   // v+ = v* + M^-1 J^T lambda
   for (int i = 0; i < nv; ++i) s.v[i] = ws.vstar[i];
   for (int r = 0; r < nrow; ++r) {
-    if (c[r / 3].body < 0) continue;
+    const BodyId<S>& body = c[r / 3].body;
+    if (!any_body(body)) continue;
     const S l = ws.lambda[r];
     const S* y = ws.MinvJt.data() + r * nv;
-    for (int i = 0; i < nv; ++i) s.v[i] = s.v[i] + l * y[i];
+    if (all_body(body))
+      for (int i = 0; i < nv; ++i) s.v[i] = s.v[i] + l * y[i];
+    else  // lanes without a body in the slot: untouched (as the scalar path's skipped slot)
+      for (int i = 0; i < nv; ++i) s.v[i] = select(has_body(body), s.v[i] + l * y[i], s.v[i]);
   }
   // impulses (world) for the next warm start; forces = impulse / dt per slot and per body
   for (int b = 0; b < m.nbody; ++b) ws.body_force[b] = zero3<S>();
@@ -238,7 +282,10 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
     s.impulse[3 * k] = P.x, s.impulse[3 * k + 1] = P.y, s.impulse[3 * k + 2] = P.z;
     ws.slot_force[k] = inv_dt * P;
     ws.normal_force[k] = inv_dt * ln;
-    if (c[k].body >= 0) ws.body_force[c[k].body] += ws.slot_force[k];
+    for_each_body(c[k].body, [&](int b, const Mask<S>& lanes) {
+      Vec3<S>& f = ws.body_force[b];
+      f = all_of(lanes) ? f + ws.slot_force[k] : select3<S>(lanes, f + ws.slot_force[k], f);
+    });
   }
 }
 

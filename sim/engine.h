@@ -32,12 +32,27 @@ struct EngineConfig {
   int threads = 1;                     // sim::ThreadPool parts (>= 1)
   double foot_contact_threshold = 1.0; // N: a foot is in contact when its sphere slot force exceeds it
   bool contacts = true;                // false: no detection and no contact solve (benchmarks)
+  bool profile = false;                // time every stage of step() (Engine::profile(); benchmarks)
   // scan pattern, points (x, y) in the base's yaw frame (m); empty: no scan
   std::vector<std::array<double, 2>> scan_points;
 };
 
 // throws std::invalid_argument naming the field and the value
 void check_engine_config(const EngineConfig& c);
+
+// wall time of step()'s stages summed over the thread parts (seconds), with EngineConfig::profile
+struct EngineProfile {
+  double actuation = 0.0;   // DC motor torques
+  double kinematics = 0.0;  // added base mass, forward kinematics
+  double contacts = 0.0;    // detection: sphere fast path, body cull, FCL for the near-ground body geoms
+  double mass = 0.0;        // CRBA + LTDL factor
+  double bias = 0.0;        // RNEA, v*
+  double solve = 0.0;       // Jacobian, Delassus, PGS, velocity update, contact forces
+  double integrate = 0.0;   // q <- q (+) dt v
+  double outputs = 0.0;     // foot/body force outputs, air time, state copies, height scan
+  long block_steps = 0;     // block physics steps timed (each = kLaneWidth env steps)
+  long fcl_calls = 0;       // body geoms (of one lane each) handed to FCL
+};
 
 struct EngineImpl;
 
@@ -98,6 +113,10 @@ class Engine {
 
   // heap bytes of State + scratch per env (blocks / N)
   std::size_t bytes_per_env() const;
+
+  // the stage times since construction or the last clear_profile() (zero unless config().profile)
+  EngineProfile profile() const;
+  void clear_profile();
 
  private:
   std::unique_ptr<EngineImpl> impl_;

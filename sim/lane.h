@@ -28,6 +28,7 @@
 #include <immintrin.h>
 #endif
 
+#include "sim/contact.h"
 #include "sim/scalar.h"
 
 namespace sim {
@@ -131,13 +132,42 @@ struct LaneInt {
   V v;
   LaneInt() = default;
   explicit LaneInt(V x) : v(x) {}
-  explicit LaneInt(int i) : v(i) {}
+  LaneInt(int i) : v(i) {}  // broadcast (implicit, as an int id is assigned to a slot)
   int operator[](int i) const { return v[i]; }
   void set(int i, int x) { v[i] = x; }
   friend LaneInt operator+(const LaneInt& a, const LaneInt& b) { return LaneInt(a.v + b.v); }
   friend LaneInt operator-(const LaneInt& a, const LaneInt& b) { return LaneInt(a.v - b.v); }
   friend LaneInt operator*(const LaneInt& a, const LaneInt& b) { return LaneInt(a.v * b.v); }
 };
+
+// a slot's body id per lane (Contact<Lane>::body): the shared body slots of a block hold different
+// bodies in different lanes; the solver forms each row per distinct body and merges by mask
+template <>
+struct BodyIdOf<Lane> {
+  using type = LaneInt;
+};
+
+// the int mask of LaneInt as the float mask of Lane (same width, fixed_size ABI)
+inline LaneMask to_lane_mask(const LaneInt::V::mask_type& m) { return LaneMask(LaneMask::M(m)); }
+
+inline bool any_body(const LaneInt& b) { return stdx::any_of(b.v >= 0); }
+inline bool all_body(const LaneInt& b) { return stdx::all_of(b.v >= 0); }
+inline LaneMask has_body(const LaneInt& b) { return to_lane_mask(b.v >= 0); }
+inline LaneMask is_body(const LaneInt& b, int x) { return to_lane_mask(b.v == x); }
+// f(body, mask) once per distinct id >= 0 among the lanes, in increasing id order
+template <class F>
+inline void for_each_body(const LaneInt& b, F&& f) {
+  int lo = -1;
+  for (;;) {
+    // the smallest id above lo
+    LaneInt::V cand = b.v;
+    where(cand <= lo, cand) = LaneInt::V(0x7fffffff);
+    const int id = stdx::hmin(cand);
+    if (id == 0x7fffffff) break;
+    f(id, is_body(b, id));
+    lo = id;
+  }
+}
 
 // float -> int truncation toward zero per lane, as static_cast<int>(float)
 inline LaneInt to_int(const Lane& a) { return LaneInt(stdx::static_simd_cast<LaneInt::V>(a.v)); }

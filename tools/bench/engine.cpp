@@ -1,179 +1,195 @@
-// Throughput of the lane step: ANYmal D standing on flat ground (DC motor at the default pose), W envs
-// per block (sim::Lane), blocks split across threads by sim::ThreadPool's fixed partition:
-//   herd_bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// BM_Blocks/<envs>/<threads>: physics steps of <envs> envs (every stage but terrain detection: the feet
-// against z = 0 by an inline sphere-plane test in lanes; 4 sphere slots + 8 empty body slots, which
-// the solver treats as it does in the full step); counter env_steps/s.
-// BM_Stage/<k>: one block, one stage (0 actuation+kinematics, 1 contacts, 2 mass, 3 bias, 4 solve,
-// 5 integrate) with the others run outside the timed region (where the time goes).
-// BM_ScalarFloat: one env in the scalar float path, for the lane speed-up.
-// Counter bytes_per_env: State + StepWorkspace heap bytes of a block / W.
+// Throughput of sim::Engine (the batched lane engine, sim/engine.h): ANYmal D at the stand pose plus
+// noise, zero actions (joint targets = the default pose, DC motor), spread over a 20 m x 20 m field:
+//   herd_bench_engine --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// BM_Engine/<scene>/<envs>/<threads>: one step() (decimation 4 physics steps with detection, solve,
+//   outputs, no scan) per iteration; scene 0 flat, 1 rough level 3, 2 stairs up level 2. Counters:
+//   phys_steps/s (envs x 4 per second of wall time), contacts/env (active slots at the last physics
+//   step), fcl/env_step (body geoms handed to FCL per env physics step), bytes_per_env. CPU time is the
+//   process's (both threads).
+// BM_EngineScan/<scene>: as BM_Engine/<scene>/4096/1 with the task's 25 x 11 height scan (a full
+//   policy step of the task's physics).
+// BM_ContactsOff/<envs>/<threads>: contacts = false (no detection, no solve).
+// BM_Profile/<scene>: 4096 envs, 1 thread, EngineConfig::profile: ns per env physics step of each
+//   stage (actuation, kinematics, contacts, mass, bias, solve, integrate, outputs).
+// BM_ScalarFloat/<scene>: one env in the scalar float path (sim::step<float> with detection), for the
+//   lane speed-up.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <random>
 #include <vector>
 
 #include "robot/anymal_d.h"
-#include "sim/aosoa.h"
+#include "sim/engine.h"
 #include "sim/lane.h"
 #include "sim/step.h"
-#include "sim/thread_pool.h"
+#include "terrain/generators.h"
 
 namespace {
-
-using sim::Lane;
 
 const sim::Model& anymal() {
   static const sim::Model m = robot::load_anymal_d();
   return m;
 }
 
-// foot spheres against z = 0 (sphere slots; body slots left empty)
-template <class S>
-void feet_on_flat_ground(const sim::Model& m, const sim::ContactLayout& lay, double margin,
-                         sim::StepWorkspace<S>& ws) {
-  for (size_t k = 0; k < lay.sphere_geoms.size(); ++k) {
-    const int g = lay.sphere_geoms[k];
-    const sim::Pose<S>& X = ws.dyn.kin.X_world[m.geom_body[g]];
-    const sim::Vec3<S> c =
-        sim::transform_point(X, sim::Vec3<S>{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])});
-    const S dist = c.z - S(m.geom_size[g][0]);
-    ws.contacts[k] = {{c.x, c.y, S(0)}, {S(0), S(0), S(1)}, S(0) - dist, m.geom_body[g], g, dist < S(margin)};
-  }
+// the three scenes' fields (20 m x 20 m at 0.1 m)
+const sim::Heightfield& scene_field(int scene) {
+  static const std::vector<sim::Heightfield> f = [] {
+    terrain::GeneratorParams g;
+    g.half_size = 10.0;
+    std::mt19937_64 rng(3);
+    std::vector<sim::Heightfield> v;
+    v.push_back(terrain::generate(g, terrain::TerrainType::Flat, 0, rng));
+    v.push_back(terrain::generate(g, terrain::TerrainType::Rough, 3, rng));
+    v.push_back(terrain::generate(g, terrain::TerrainType::StairsUp, 2, rng));
+    return v;
+  }();
+  return f[scene];
 }
 
-template <class T>
-size_t bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
+const char* scene_name(int scene) {
+  static const char* n[3] = {"flat", "rough3", "stairs2"};
+  return n[scene];
 }
 
-// heap bytes of a block's State and StepWorkspace
-size_t block_bytes(const sim::State<Lane>& s, const sim::StepWorkspace<Lane>& w) {
-  const sim::Workspace<Lane>& d = w.dyn;
-  const sim::Kinematics<Lane>& k = d.kin;
-  return bytes(s.q) + bytes(s.v) + bytes(s.impulse) + bytes(k.tree.X_tree) + bytes(k.tree.axis) +
-         bytes(k.tree.type) + bytes(k.tree.inertia) + bytes(k.X_parent) + bytes(k.X_world) + bytes(k.v) +
-         bytes(d.dof_parent) + bytes(d.a) + bytes(d.c) + bytes(d.f) + bytes(d.pA) + bytes(d.U) + bytes(d.Ic) +
-         bytes(d.IA) + bytes(d.D) + bytes(d.u) + bytes(d.qacc) + bytes(w.tau) + bytes(w.contacts) + bytes(w.M) +
-         bytes(w.bias) + bytes(w.vstar) + bytes(w.t1) + bytes(w.t2) + bytes(w.J) + bytes(w.MinvJt) + bytes(w.A) +
-         bytes(w.b) + bytes(w.target) + bytes(w.lambda) + bytes(w.slot_force) + bytes(w.body_force) +
-         bytes(w.normal_force) + sizeof(sim::State<Lane>) + sizeof(sim::StepWorkspace<Lane>);
-}
-
-// n envs in blocks standing at the default pose, with per-part workspaces
-struct Batch {
-  Batch(int envs, int threads)
-      : sp(), lay(anymal(), sp.contact), pool(threads), nblock(sim::block_count(envs)) {
+// the stand-pose-plus-noise workload: env e at a spot of a 64 x 64 grid over [-8, 8]^2 with a random
+// yaw, the joints at the default pose plus up to 0.05 rad, base at the spawn height above the ground
+struct Workload {
+  Workload(int envs, int threads, int scene, bool contacts = true, bool profile = false, bool scan = false)
+      : n(envs) {
     const sim::Model& m = anymal();
+    sim::EngineConfig c;
+    c.threads = threads;
+    c.contacts = contacts;
+    c.profile = profile;
+    if (scan)
+      for (int l = 0; l < 11; ++l)
+        for (int k = 0; k < 25; ++k) c.scan_points.push_back({-1.2 + 0.1 * k, -0.5 + 0.1 * l});
+    eng = std::make_unique<sim::Engine>(m, c, envs, 0.1);
+    const sim::Heightfield& hf = scene_field(scene);
     const std::vector<double> qd = robot::anymal_d_default_joint_angles(m);
-    for (int j = 0; j < m.njnt; ++j) target.push_back(Lane(qd[j]));
-    for (int b = 0; b < nblock; ++b) {
-      states.emplace_back(m, lay);
-      params.emplace_back();
-      states.back().q[2] = Lane(0.57);
-      for (int j = 0; j < m.njnt; ++j) states.back().q[7 + j] = target[j];
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<float> q(m.nq), v(m.nv, 0.0f);
+    for (int e = 0; e < envs; ++e) {
+      const double x = -8.0 + 0.25 * (e % 64) + 0.05 * u(rng), y = -8.0 + 0.25 * ((e / 64) % 64) + 0.05 * u(rng);
+      const double yaw = 3.14159 * u(rng);
+      q[0] = float(x), q[1] = float(y), q[2] = float(hf.height(x, y) + robot::anymal_d_spawn_height);
+      q[3] = float(std::cos(0.5 * yaw)), q[4] = 0.0f, q[5] = 0.0f, q[6] = float(std::sin(0.5 * yaw));
+      for (int j = 0; j < m.njnt; ++j) q[7 + j] = float(qd[j] + 0.05 * u(rng));
+      eng->set_field(e, &hf);
+      eng->reset(e, q.data(), v.data());
     }
-    for (int p = 0; p < threads; ++p) ws.emplace_back(m, lay);
+    for (int e = 0; e < envs; ++e)
+      for (int j = 0; j < m.njnt; ++j) targets.push_back(float(qd[j]));
   }
-  void step_block(int part, int b) {
-    const sim::Model& m = anymal();
-    sim::StepWorkspace<Lane>& w = ws[part];
-    sim::stage_kinematics(m, sp, params[b], states[b], w);
-    feet_on_flat_ground(m, lay, sp.contact.margin, w);
-    sim::step_given_contacts(m, sp, params[b], states[b], w, sim::Drive::JointTarget, target.data());
+  void step() { eng->step(targets.data()); }
+  double contacts_per_env() const {
+    double c = 0.0;
+    for (int e = 0; e < n; ++e) c += eng->contacts(e);
+    return c / n;
   }
-  void step() {
-    auto fn = [this](int part, int b0, int b1) {
-      for (int b = b0; b < b1; ++b) step_block(part, b);
-    };
-    pool.run(nblock, fn);
-  }
-  sim::SimParams sp;
-  sim::ContactLayout lay;
-  sim::ThreadPool pool;
-  int nblock;
-  std::vector<Lane> target;
-  std::vector<sim::State<Lane>> states;
-  std::vector<sim::Params<Lane>> params;
-  std::vector<sim::StepWorkspace<Lane>> ws;
+  int n;
+  std::unique_ptr<sim::Engine> eng;
+  std::vector<float> targets;
 };
 
-void BM_Blocks(benchmark::State& state) {
-  const int envs = int(state.range(0)), threads = int(state.range(1));
-  Batch batch(envs, threads);
-  for (int k = 0; k < 100; ++k) batch.step();  // settle (0.5 s) and warm up
-  for (auto _ : state) {
-    batch.step();
-    benchmark::ClobberMemory();
-  }
-  state.counters["env_steps/s"] =
-      benchmark::Counter(double(state.iterations()) * batch.nblock * sim::kLaneWidth, benchmark::Counter::kIsRate);
-  state.counters["bytes_per_env"] = double(block_bytes(batch.states[0], batch.ws[0])) / sim::kLaneWidth;
+void report(benchmark::State& state, Workload& w, int decimation) {
+  state.counters["phys_steps/s"] =
+      benchmark::Counter(double(state.iterations()) * w.n * decimation, benchmark::Counter::kIsRate);
+  state.counters["contacts/env"] = w.contacts_per_env();
+  state.counters["bytes_per_env"] = double(w.eng->bytes_per_env());
   state.counters["lanes"] = sim::kLaneWidth;
 }
-BENCHMARK(BM_Blocks)->Args({1024, 1})->Args({1024, 2})->Args({4096, 1})->Args({4096, 2})->UseRealTime()
+
+void BM_Engine(benchmark::State& state) {
+  const int scene = int(state.range(0)), envs = int(state.range(1)), threads = int(state.range(2));
+  Workload w(envs, threads, scene);
+  for (int k = 0; k < 25; ++k) w.step();  // settle (0.5 s) and warm up
+  w.eng->clear_profile();
+  for (auto _ : state) w.step();
+  report(state, w, w.eng->config().decimation);
+  const sim::EngineProfile p = w.eng->profile();
+  state.counters["fcl/env_step"] = double(p.fcl_calls) / (double(p.block_steps) * sim::kLaneWidth);
+  state.SetLabel(scene_name(scene));
+}
+BENCHMARK(BM_Engine)
+    ->ArgsProduct({{0, 1, 2}, {1024, 4096}, {1, 2}})
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
-void BM_Stage(benchmark::State& state) {
-  const int stage = int(state.range(0));
-  const sim::Model& m = anymal();
-  Batch batch(sim::kLaneWidth, 1);
-  for (int k = 0; k < 100; ++k) batch.step();
-  sim::State<Lane>& s = batch.states[0];
-  sim::Params<Lane>& p = batch.params[0];
-  sim::StepWorkspace<Lane>& w = batch.ws[0];
-  const sim::SimParams& sp = batch.sp;
-  for (auto _ : state) {
-    state.PauseTiming();
-    sim::State<Lane> saved = s;
-    state.ResumeTiming();
-    if (stage == 0) {
-      sim::stage_actuation(m, sp, p, s, w, sim::Drive::JointTarget, batch.target.data());
-      sim::stage_kinematics(m, sp, p, s, w);
-    } else if (stage == 1) {
-      feet_on_flat_ground(m, batch.lay, sp.contact.margin, w);
-    } else if (stage == 2) {
-      sim::stage_mass(m, s, w);
-    } else if (stage == 3) {
-      sim::stage_bias(m, sp, s, w);
-    } else if (stage == 4) {
-      sim::solve_contacts(m, sp.solver, Lane(sp.dt), p, s, w);
-    } else {
-      sim::stage_integrate(m, sp, s);
-    }
-    benchmark::ClobberMemory();
-    state.PauseTiming();
-    s = saved;  // every iteration times the stage on the same settled state
-    state.ResumeTiming();
-  }
-  state.counters["env_stage/s"] =
-      benchmark::Counter(double(state.iterations()) * sim::kLaneWidth, benchmark::Counter::kIsRate);
+void BM_EngineScan(benchmark::State& state) {
+  const int scene = int(state.range(0));
+  Workload w(4096, 1, scene, true, false, true);
+  for (int k = 0; k < 25; ++k) w.step();
+  for (auto _ : state) w.step();
+  report(state, w, w.eng->config().decimation);
+  state.counters["env_policy_steps/s"] = benchmark::Counter(double(state.iterations()) * w.n, benchmark::Counter::kIsRate);
+  state.SetLabel(scene_name(scene));
 }
-BENCHMARK(BM_Stage)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EngineScan)->DenseRange(0, 2)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
+void BM_ContactsOff(benchmark::State& state) {
+  const int envs = int(state.range(0)), threads = int(state.range(1));
+  Workload w(envs, threads, 0, false);
+  for (int k = 0; k < 5; ++k) w.step();
+  for (auto _ : state) w.step();
+  report(state, w, w.eng->config().decimation);
+}
+BENCHMARK(BM_ContactsOff)->Args({4096, 1})->Args({4096, 2})->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+// ns per env physics step of each stage (4096 envs, 1 thread)
+void BM_Profile(benchmark::State& state) {
+  const int scene = int(state.range(0));
+  Workload w(4096, 1, scene, true, true);
+  for (int k = 0; k < 25; ++k) w.step();
+  w.eng->clear_profile();
+  for (auto _ : state) w.step();
+  const sim::EngineProfile p = w.eng->profile();
+  const double env_steps = double(p.block_steps) * sim::kLaneWidth;
+  auto ns = [&](double s) { return 1e9 * s / env_steps; };
+  state.counters["actuation_ns"] = ns(p.actuation);
+  state.counters["kinematics_ns"] = ns(p.kinematics);
+  state.counters["contacts_ns"] = ns(p.contacts);
+  state.counters["mass_ns"] = ns(p.mass);
+  state.counters["bias_ns"] = ns(p.bias);
+  state.counters["solve_ns"] = ns(p.solve);
+  state.counters["integrate_ns"] = ns(p.integrate);
+  state.counters["outputs_ns"] = ns(p.outputs);
+  state.counters["total_ns"] =
+      ns(p.actuation + p.kinematics + p.contacts + p.mass + p.bias + p.solve + p.integrate + p.outputs);
+  state.counters["fcl/env_step"] = double(p.fcl_calls) / env_steps;
+  state.SetLabel(scene_name(scene));
+}
+BENCHMARK(BM_Profile)->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// one env in the scalar float path with detection
 void BM_ScalarFloat(benchmark::State& state) {
+  const int scene = int(state.range(0));
   const sim::Model& m = anymal();
   sim::SimParams sp;
   sim::ContactLayout lay(m, sp.contact);
   sim::Params<float> p;
   sim::State<float> s(m, lay);
   sim::StepWorkspace<float> ws(m, lay);
+  sim::CollisionWorkspace cws(m, lay, sp.contact, 0.1);
+  const sim::Heightfield& hf = scene_field(scene);
   const std::vector<double> qd = robot::anymal_d_default_joint_angles(m);
   std::vector<float> target(qd.begin(), qd.end());
-  s.q[2] = 0.57f;
+  const double x = 1.3, y = 0.4;
+  s.q[0] = float(x), s.q[1] = float(y), s.q[2] = float(hf.height(x, y) + robot::anymal_d_spawn_height);
   for (int j = 0; j < m.njnt; ++j) s.q[7 + j] = target[j];
-  auto one = [&] {
-    sim::stage_kinematics(m, sp, p, s, ws);
-    feet_on_flat_ground(m, lay, sp.contact.margin, ws);
-    sim::step_given_contacts(m, sp, p, s, ws, sim::Drive::JointTarget, target.data());
-  };
-  for (int k = 0; k < 100; ++k) one();
+  for (int k = 0; k < 100; ++k)
+    sim::step(m, sp, lay, hf, p, s, ws, cws, sim::Drive::JointTarget, target.data());
   for (auto _ : state) {
-    one();
+    sim::step(m, sp, lay, hf, p, s, ws, cws, sim::Drive::JointTarget, target.data());
     benchmark::ClobberMemory();
   }
-  state.counters["env_steps/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["phys_steps/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(scene_name(scene));
 }
-BENCHMARK(BM_ScalarFloat)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScalarFloat)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
