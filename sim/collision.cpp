@@ -300,13 +300,20 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
 // sphere_heightfield_contact<float> per lane, with the lane-specific steps (block indices, the
 // field's origin, the corner heights, the inside/below test) done per lane on that lane's field
 // and the triangle folding in lanes: the same float operations in the same order as the scalar path
-void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
+void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c_in, const Lane& r,
                                       const Lane& margin, Contact<Lane>& out) {
   using S = Lane;
   const int nv = cells + 1;
   S h[(kMaxSphereCells + 1) * (kMaxSphereCells + 1)];
   S x0, y0, sres;
   Mask<S> below;
+  // beyond the grid: the centre clamped into lane l's field, the point shifted back (as the scalar)
+  Vec3<S> c = c_in;
+  for (int l = 0; l < kLaneWidth; ++l) {
+    const Heightfield& f = *hf[l];
+    c.x.set(l, hf_detail::clamp(c_in.x[l], float(f.origin_x()), float(f.origin_x() + f.size_x())));
+    c.y.set(l, hf_detail::clamp(c_in.y[l], float(f.origin_y()), float(f.origin_y() + f.size_y())));
+  }
   const S lo_x = c.x - r - margin, lo_y = c.y - r - margin;
   for (int l = 0; l < kLaneWidth; ++l) {
     const Heightfield& f = *hf[l];
@@ -338,10 +345,11 @@ void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, c
   const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
   out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
   out.depth = r - sign * dist;
-  out.p = {best.p.x + x0, best.p.y + y0, best.p.z + z0};
+  out.p = {best.p.x + x0 + (c_in.x - c.x), best.p.y + y0 + (c_in.y - c.y), best.p.z + z0};
   out.active = out.depth > -margin;
 }
 
+template Lane sphere_margin<Lane>(const Model&, const ContactParams&, const Kinematics<Lane>&, int);
 template Pose<Lane> geom_pose<Lane>(const Model&, const Kinematics<Lane>&, int);
 
 }  // namespace sim

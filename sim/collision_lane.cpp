@@ -33,7 +33,7 @@ void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const Co
                            Contact<Lane>* slots) {
   const CollisionWorkspace& cw = ws.scalar;
   for (int l = 0; l < kLaneWidth; ++l)
-    if (std::fabs(fields[l]->res() - cw.res) > 1e-12 * cw.res || p.margin != cw.margin)
+    if (std::fabs(fields[l]->res() - cw.res) > 1e-12 * cw.res || p.margin != cw.margin || p.max_margin != cw.max_margin)
       throw std::invalid_argument("detect_contacts_lanes: workspace built for res " + std::to_string(cw.res) +
                                   ", margin " + std::to_string(cw.margin) + ", lane " + std::to_string(l) +
                                   " called with res " + std::to_string(fields[l]->res()) + ", margin " +
@@ -43,8 +43,8 @@ void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const Co
   for (int s = 0; s < ns; ++s) {
     const int g = layout.sphere_geoms[s];
     const Pose<Lane> X = geom_pose(m, k, g);
-    sphere_heightfield_contact_lanes(fields, cw.sphere_cells[s], X.p, Lane(m.geom_size[g][0]), Lane(p.margin),
-                                     slots[s]);
+    sphere_heightfield_contact_lanes(fields, cw.sphere_cells[s], X.p, Lane(m.geom_size[g][0]),
+                                     sphere_margin(m, p, k, g), slots[s]);
     slots[s].body = LaneInt(m.geom_body[g]);
     slots[s].geom = LaneInt(g);
   }
@@ -95,11 +95,11 @@ void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const Co
       ws.fcl_calls += got >= 0;
       nfound += std::max(got, 0);
     }
-    sort_deepest(f.found.data(), nfound);
+    const int kept = keep_body_slots(f.found.data(), nfound, layout.body_slots, f.keep_flag.data());
     // lane l of the shared slots, as detect_contacts<float> fills them
     for (int s = 0; s < layout.body_slots; ++s) {
       Contact<Lane>& out = slots[ns + s];
-      if (s < nfound) {
+      if (s < kept) {
         const Contact<double>& c = f.found[s];
         out.p.x.set(l, float(c.p.x)), out.p.y.set(l, float(c.p.y)), out.p.z.set(l, float(c.p.z));
         out.n.x.set(l, float(c.n.x)), out.n.y.set(l, float(c.n.y)), out.n.z.set(l, float(c.n.z));

@@ -8,7 +8,7 @@
 //                 field origin and the corner heights are gathered per lane (they differ per
 //                 lane), the triangle folding runs in lanes
 //   body slots    the height cull per lane; FCL (in double, as the scalar path) only for the lanes
-//                 and geoms that survive it, merged deepest first into that lane's shared slots
+//                 and geoms that survive it, into that lane's shared slots by keep_body_slots
 #pragma once
 #include <vector>
 
