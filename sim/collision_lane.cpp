@@ -1,6 +1,7 @@
 #include "sim/collision_lane.h"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -18,13 +19,15 @@ constexpr double kCullSlack = 1e-3;
 
 LaneCollisionWorkspace::LaneCollisionWorkspace(const Model& m, const ContactLayout& layout, const ContactParams& p,
                                                double res)
-    : scalar(m, layout, p, res), pose(m.ngeom), near(m.ngeom) {
+    : scalar(m, layout, p, res), pose(m.ngeom), near_lanes(m.ngeom, 0) {
+  // the reach of a body geom from its body's origin: |geom_pos| + its bounding radius
   for (int g : scalar.body_geoms) {
     const Vec3d& s = m.geom_size[g];
+    const Vec3d& c = m.geom_pos[g];
     const double r = m.geom_type[g] == GeomType::Box      ? std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2])
                      : m.geom_type[g] == GeomType::Sphere ? s[0]
                                                           : std::sqrt(s[0] * s[0] + s[1] * s[1]);
-    reach = std::max(reach, r);
+    reach = std::max(reach, std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) + r);
   }
 }
 
@@ -48,39 +51,56 @@ void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const Co
     slots[s].body = LaneInt(m.geom_body[g]);
     slots[s].geom = LaneInt(g);
   }
-  // body geoms: poses and the lowest point of each world AABB in lanes, and the xy box of them all
+  // per lane: the highest ground under the robot (the xy box of the body origins grown by the
+  // geoms' reach, the margin and the slack), one O(1) pyramid query per lane
   const Lane big(1e30f);
   Lane x_lo = big, y_lo = big, x_hi = -big, y_hi = -big;
+  for (int b = 0; b < m.nbody; ++b) {
+    const Vec3<Lane>& o = k.X_world[b].p;
+    x_lo = min(x_lo, o.x), x_hi = max(x_hi, o.x);
+    y_lo = min(y_lo, o.y), y_hi = max(y_hi, o.y);
+  }
+  const double grow = ws.reach + p.margin + kCullSlack;
+  Lane hi;
+  for (int l = 0; l < kLaneWidth; ++l)
+    hi.set(l, fields[l]->height_range(x_lo[l] - grow, y_lo[l] - grow, x_hi[l] + grow, y_hi[l] + grow).hi);
+  // the pre-cull in lanes: a body geom whose world AABB's lowest point is above that ground by more
+  // than margin + slack cannot touch (the exact cull of fcl_geom_contacts would reject it too); the
+  // lanes where it may touch leave the lanes for FCL
+  const Lane clearance(p.margin + kCullSlack);
   for (int g : cw.body_geoms) {
-    const Pose<Lane>& X = ws.pose[g] = geom_pose(m, k, g);
+    const Pose<Lane>& Xb = k.X_world[m.geom_body[g]];
+    const Mat3d& G = m.geom_rot[g];
+    const Vec3d& gp = m.geom_pos[g];
+    // the world z row of the geom's rotation and its centre's z
+    Lane r2[3];
+    for (int c = 0; c < 3; ++c)
+      r2[c] = Xb.R.m[6] * Lane(G[c]) + Xb.R.m[7] * Lane(G[3 + c]) + Xb.R.m[8] * Lane(G[6 + c]);
+    const Lane pz = Xb.p.z + Xb.R.m[6] * Lane(gp[0]) + Xb.R.m[7] * Lane(gp[1]) + Xb.R.m[8] * Lane(gp[2]);
     const Vec3d& sz = m.geom_size[g];
     Lane ez;
     if (m.geom_type[g] == GeomType::Sphere) {
       ez = Lane(sz[0]);
     } else if (m.geom_type[g] == GeomType::Box) {
-      ez = abs(X.R.m[6]) * Lane(sz[0]) + abs(X.R.m[7]) * Lane(sz[1]) + abs(X.R.m[8]) * Lane(sz[2]);
+      ez = abs(r2[0]) * Lane(sz[0]) + abs(r2[1]) * Lane(sz[1]) + abs(r2[2]) * Lane(sz[2]);
     } else {  // cylinder along the geom's z: |a_z| h + r sqrt(1 - a_z^2)
-      const Lane az = X.R.m[8];
-      ez = abs(az) * Lane(sz[1]) + Lane(sz[0]) * sqrt(max(Lane(0.0f), Lane(1.0f) - az * az));
+      ez = abs(r2[2]) * Lane(sz[1]) + Lane(sz[0]) * sqrt(max(Lane(0.0f), Lane(1.0f) - r2[2] * r2[2]));
     }
-    ws.near[g] = X.p.z - ez;  // lowest point (z)
-    x_lo = min(x_lo, X.p.x), x_hi = max(x_hi, X.p.x);
-    y_lo = min(y_lo, X.p.y), y_hi = max(y_hi, X.p.y);
+    const LaneMask may = pz - ez - clearance <= hi;
+    std::uint32_t bits = 0;
+    if (any_of(may)) {
+      for (int l = 0; l < kLaneWidth; ++l) bits |= std::uint32_t(may[l]) << l;
+      ws.pose[g] = geom_pose(m, k, g);  // the scalar path's float pose, exactly
+    }
+    ws.near_lanes[g] = bits;
   }
-  // per lane: the highest ground under the robot's body geoms (grown by their reach, the margin and
-  // the slack); a geom whose lowest point is above it by more than margin + slack cannot touch
-  // (the exact cull of fcl_geom_contacts would reject it too), so only the others leave the lanes
-  const double grow = ws.reach + p.margin + kCullSlack;
   ws.culled = ws.fcl_calls = 0;
   FclWorkspace& f = *ws.scalar.fcl;
   for (int l = 0; l < kLaneWidth; ++l) {
     const Heightfield& hf = *fields[l];
-    const double hi = cw.body_geoms.empty() ? 0.0
-                                            : double(hf.height_range(x_lo[l] - grow, y_lo[l] - grow, x_hi[l] + grow,
-                                                                     y_hi[l] + grow).hi);
     int nfound = 0;
     for (int g : cw.body_geoms) {
-      if (double(ws.near[g][l]) - p.margin - kCullSlack > hi) {
+      if (!((ws.near_lanes[g] >> l) & 1u)) {
         ++ws.culled;
         continue;
       }

@@ -7,9 +7,13 @@
 //   sphere slots  the fast path of sphere_heightfield_contact over Lane: the block indices, the
 //                 field origin and the corner heights are gathered per lane (they differ per
 //                 lane), the triangle folding runs in lanes
-//   body slots    the height cull per lane; FCL (in double, as the scalar path) only for the lanes
-//                 and geoms that survive it, merged deepest first into that lane's shared slots
+//   body slots    a pre-cull in lanes (each body geom's lowest AABB point against the highest ground
+//                 under the robot, one pyramid query per lane; conservative, so it only skips what
+//                 the exact cull would reject); the exact cull and FCL (in double, as the scalar
+//                 path) only for the lanes and geoms that survive it, merged deepest first into
+//                 that lane's shared slots. FCL is by far the dearest step (~20 us a call)
 #pragma once
+#include <cstdint>
 #include <vector>
 
 #include "sim/collision.h"
@@ -25,9 +29,9 @@ namespace sim {
 struct LaneCollisionWorkspace {
   LaneCollisionWorkspace(const Model& m, const ContactLayout& layout, const ContactParams& p, double res);
   CollisionWorkspace scalar;       // the scalar detection's scratch (sizes; FCL for one lane at a time)
-  std::vector<Pose<Lane>> pose;    // ngeom: world poses of the body geoms
-  std::vector<Lane> near;          // ngeom: lowest z of each body geom's world AABB
-  double reach = 0.0;              // largest bounding radius of a body geom, m
+  std::vector<Pose<Lane>> pose;             // ngeom: world poses of the body geoms that may touch
+  std::vector<std::uint32_t> near_lanes;    // ngeom: bit l set when the geom may touch in lane l
+  double reach = 0.0;  // largest |geom_pos| + bounding radius of a body geom (from its body's origin), m
   // counters of the last call, summed over the lanes
   int culled = 0;     // body geoms the height cull rejected
   int fcl_calls = 0;  // body geoms handed to FCL

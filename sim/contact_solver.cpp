@@ -39,6 +39,9 @@
 // Inactive slots have zero rows; their impulses are held at 0 by masks.
 #include "sim/contact_solver.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "sim/lane.h"
 
 namespace sim {
@@ -155,20 +158,44 @@ void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact
 
 namespace {
 
-// w_r = b_r + sum_j A_rj lambda_j, the contact-space velocity of row r at the current impulses
-// (empty slots skipped: their impulses are 0)
+// the slots PGS visits (a body in some lane), in slot order, with their lane masks
 template <class S>
-inline S row_velocity(const Contact<S>* c, int nslot, const S* A, const S* b, const S* lambda, int r) {
+struct LiveSlots {
+  int n = 0;
+  int slot[kMaxPgsSlots];
+  bool full[kMaxPgsSlots];      // a body in every lane
+  Mask<S> lanes[kMaxPgsSlots];  // the lanes holding a body
+};
+
+// w_r = b_r + sum_j A_rj lambda_j over the live slots (empty slots' impulses are 0): the contact-space
+// velocity of row r at the current impulses; w2 likewise for row r2 (the two tangent rows together)
+template <class S>
+inline S row_velocity(const LiveSlots<S>& live, int nrow, const S* A, const S* b, const S* lambda, int r) {
   S w = b[r];
-  const S* a = A + r * 3 * nslot;
-  for (int k = 0; k < nslot; ++k) {
-    if (!any_body(c[k].body)) continue;
-    const int j = 3 * k;
+  const S* a = A + r * nrow;
+  for (int i = 0; i < live.n; ++i) {
+    const int j = 3 * live.slot[i];
     const S wk = w + a[j] * lambda[j] + a[j + 1] * lambda[j + 1] + a[j + 2] * lambda[j + 2];
     // lanes without a body in slot k skip it (adding their +0 terms would turn a -0 into +0)
-    w = all_body(c[k].body) ? wk : select(has_body(c[k].body), wk, w);
+    w = live.full[i] ? wk : select(live.lanes[i], wk, w);
   }
   return w;
+}
+
+template <class S>
+inline void row_velocity2(const LiveSlots<S>& live, int nrow, const S* A, const S* b, const S* lambda, int r1,
+                          S& w1, S& w2) {
+  w1 = b[r1], w2 = b[r1 + 1];
+  const S* a1 = A + r1 * nrow;
+  const S* a2 = a1 + nrow;
+  for (int i = 0; i < live.n; ++i) {
+    const int j = 3 * live.slot[i];
+    const S l0 = lambda[j], l1 = lambda[j + 1], l2 = lambda[j + 2];
+    const S u1 = w1 + a1[j] * l0 + a1[j + 1] * l1 + a1[j + 2] * l2;
+    const S u2 = w2 + a2[j] * l0 + a2[j + 1] * l1 + a2[j + 2] * l2;
+    w1 = live.full[i] ? u1 : select(live.lanes[i], u1, w1);
+    w2 = live.full[i] ? u2 : select(live.lanes[i], u2, w2);
+  }
 }
 
 // the friction update of one slot, x ~ argmin over |x| <= r of 1/2 x^T B x + (w - B l)^T x, for the 2x2
@@ -179,18 +206,26 @@ inline S row_velocity(const Contact<S>* c, int nslot, const S* A, const S* b, co
 //   (e_max the largest eigenvalue of B: a descent step). Its fixed point on the rim has w = -k x,
 //   k >= 0: the slip opposes the impulse (maximal dissipation). Radially projecting u instead is not
 //   the minimizer when B is anisotropic: it lets a sliding box accelerate ~15% too fast.
+// The block's constants (1 / det B, 1 / e_max) do not change over the sweeps: DiscBlock holds them.
 template <class S>
-inline void disc_update(const S& a11, const S& a12, const S& a22, const S& w1, const S& w2, const S& r, S& l1,
-                        S& l2) {
+struct DiscBlock {
+  S a11, a12, a22, inv_det, inv_e;
+};
+
+template <class S>
+inline DiscBlock<S> disc_block(const S& a11, const S& a12, const S& a22) {
   const S det = max(a11 * a22 - a12 * a12, S(1e-9) * a11 * a22 + tiny<S>());
-  const S inv_det = S(1) / det;
-  const S u1 = l1 - (a22 * w1 - a12 * w2) * inv_det;
-  const S u2 = l2 - (a11 * w2 - a12 * w1) * inv_det;
-  const Mask<S> inside = u1 * u1 + u2 * u2 <= r * r;
   const S half = S(0.5) * (a11 - a22);
   const S e_max = S(0.5) * (a11 + a22) + sqrt(half * half + a12 * a12);
-  const S inv_e = S(1) / max(e_max, tiny<S>());
-  const S g1 = l1 - w1 * inv_e, g2 = l2 - w2 * inv_e;
+  return {a11, a12, a22, S(1) / det, S(1) / max(e_max, tiny<S>())};
+}
+
+template <class S>
+inline void disc_update(const DiscBlock<S>& B, const S& w1, const S& w2, const S& r, S& l1, S& l2) {
+  const S u1 = l1 - (B.a22 * w1 - B.a12 * w2) * B.inv_det;
+  const S u2 = l2 - (B.a11 * w2 - B.a12 * w1) * B.inv_det;
+  const Mask<S> inside = u1 * u1 + u2 * u2 <= r * r;
+  const S g1 = l1 - w1 * B.inv_e, g2 = l2 - w2 * B.inv_e;
   const S k = r / max(sqrt(g1 * g1 + g2 * g2), tiny<S>());
   l1 = select(inside, u1, k * g1);
   l2 = select(inside, u2, k * g2);
@@ -201,26 +236,41 @@ inline void disc_update(const S& a11, const S& a12, const S& a22, const S& w1, c
 template <class S>
 S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, const S& mu, int iterations,
       S* lambda) {
+  if (nslot > kMaxPgsSlots)
+    throw std::invalid_argument("pgs: " + std::to_string(nslot) + " contact slots, at most " +
+                                std::to_string(kMaxPgsSlots));
   const int nrow = 3 * nslot;
+  // the slots holding a body in some lane (an int test, not an S value) and their sweep constants
+  LiveSlots<S> live;
+  S ann[kMaxPgsSlots];
+  DiscBlock<S> disc[kMaxPgsSlots];
+  for (int s = 0; s < nslot; ++s) {
+    if (!any_body(c[s].body)) continue;  // empty slot: impulse stays 0
+    const int i = live.n++;
+    live.slot[i] = s;
+    live.full[i] = all_body(c[s].body);
+    live.lanes[i] = has_body(c[s].body);
+    const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
+    ann[i] = max(A[rn * nrow + rn], tiny<S>());
+    disc[i] = disc_block(A[r1 * nrow + r1], A[r1 * nrow + r2], A[r2 * nrow + r2]);
+  }
   S change2 = S(0);
   for (int it = 0; it < iterations; ++it) {
     change2 = S(0);
-    for (int s = 0; s < nslot; ++s) {
-      if (!any_body(c[s].body)) continue;  // empty slot (an int, not an S value): impulse stays 0
+    for (int i = 0; i < live.n; ++i) {
+      const int s = live.slot[i];
       const Mask<S> on = c[s].active;
       const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
       // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
-      const S wn = row_velocity(c, nslot, A, b, lambda, rn);
-      const S ann = max(A[rn * nrow + rn], tiny<S>());
-      const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann), S(0));
+      const S wn = row_velocity(live, nrow, A, b, lambda, rn);
+      const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann[i]), S(0));
       const S dn = ln - lambda[rn];
       lambda[rn] = ln;
       // tangent block: the exact minimizer of the slot's quadratic over the disc |lambda_t| <= mu lambda_n
-      const S w1 = row_velocity(c, nslot, A, b, lambda, r1);
-      const S w2 = row_velocity(c, nslot, A, b, lambda, r2);
-      const S a11 = A[r1 * nrow + r1], a12 = A[r1 * nrow + r2], a22 = A[r2 * nrow + r2];
+      S w1, w2;
+      row_velocity2(live, nrow, A, b, lambda, r1, w1, w2);
       S l1 = lambda[r1], l2 = lambda[r2];
-      disc_update(a11, a12, a22, w1, w2, mu * ln, l1, l2);
+      disc_update(disc[i], w1, w2, mu * ln, l1, l2);
       l1 = select(on, l1, S(0));
       l2 = select(on, l2, S(0));
       const S d1 = l1 - lambda[r1], d2 = l2 - lambda[r2];
@@ -240,8 +290,9 @@ void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, 
   // rows and the Delassus matrix
   contact_jacobian(m, ws.dyn.kin, c, nslot, ws.t1.data(), ws.t2.data(), ws.J.data());
   delassus(m, ws.dyn, ws.M.data(), c, nslot, ws.J.data(), ws.MinvJt.data(), ws.A.data());
-  // b = J v* (zero for empty slots: their J rows are zero)
+  // b = J v* (rows of empty slots are never read)
   for (int r = 0; r < nrow; ++r) {
+    if (!any_body(c[r / 3].body)) continue;
     S a = S(0);
     for (int i = 0; i < nv; ++i) a = a + ws.J[r * nv + i] * ws.vstar[i];
     ws.b[r] = a;

@@ -46,8 +46,11 @@ template <class S>
 void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
               S* MinvJt, S* A);
 
-// projected Gauss-Seidel over the slots, `iterations` sweeps, starting from lambda (the warm start):
-// per slot the normal row, then the two tangent rows as one 2x2 block, then the radial projection
+// the most slots pgs takes (its per-slot sweep constants live on the stack: no allocation)
+inline constexpr int kMaxPgsSlots = 32;
+
+// projected Gauss-Seidel over the slots (nslot <= kMaxPgsSlots, std::invalid_argument otherwise),
+// `iterations` sweeps, starting from lambda (the warm start): per slot the normal row, then the two tangent rows as one 2x2 block, then the radial projection
 // onto the cone |lambda_t| <= mu lambda_n. b = J v*, target = normal velocity targets (nslot).
 // Returns the norm of the impulse change of the last sweep (N s).
 template <class S>

@@ -62,16 +62,19 @@ struct PartScratch {
   EngineProfile prof;
 };
 
-// stage timer: adds the time since the last mark to a profile entry (no-op when off)
+// stage timer: adds the wall time since the last mark to a profile entry (no-op when off). The
+// steady clock is read through the vDSO (~20 ns a mark); a thread CPU clock is a system call (~1 us)
+// and would dwarf the small stages. On a shared machine the wall time includes descheduled time,
+// spread over the stages in proportion: read the profile as shares of the step.
 struct StageClock {
   explicit StageClock(bool on) : on(on) {
     if (on) t = std::chrono::steady_clock::now();
   }
   void mark(double& acc) {
     if (!on) return;
-    const auto now = std::chrono::steady_clock::now();
-    acc += std::chrono::duration<double>(now - t).count();
-    t = now;
+    const auto x = std::chrono::steady_clock::now();
+    acc += std::chrono::duration<double>(x - t).count();
+    t = x;
   }
   bool on;
   std::chrono::steady_clock::time_point t;

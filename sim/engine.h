@@ -41,6 +41,7 @@ struct EngineConfig {
 void check_engine_config(const EngineConfig& c);
 
 // wall time of step()'s stages summed over the thread parts (seconds), with EngineConfig::profile
+// (steady clock, ~20 ns a mark, 8 marks per block physics step; read it as shares of the step)
 struct EngineProfile {
   double actuation = 0.0;   // DC motor torques
   double kinematics = 0.0;  // added base mass, forward kinematics

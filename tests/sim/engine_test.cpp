@@ -125,13 +125,15 @@ sim::EngineConfig config(int threads = 1) {
 
 }  // namespace
 
-// lane i of every block equals sim::step<float> on env i bit for bit: 1000 physics steps (250
-// policy steps) on rough level 3 and stairs, with per-env fields, params and targets; the outputs
+// lane i of a block equals sim::step<float> on env i bit for bit: 1000 physics steps (250 policy
+// steps) on two rough level 3 fields, stairs level 2 and flat ground (a field per lane), with per-env
+// params and targets, some kicking hard enough to fall onto their bodies (the shared body slots then
+// hold different bodies in different lanes, counted below); the outputs
 // (torques, foot forces, contact, air time, body force maxima, contact count, scan) follow the
 // scalar state the same way
 TEST(Engine, LanesEqualScalarFloatBitForBit) {
   const sim::Model& m = anymal();
-  const int n = W + 5;  // a full block and a padded one
+  const int n = W;  // one block (padding: ThreadsAndEnvCountDoNotChangeResults)
   const Scenario sc(n);
   const sim::EngineConfig cfg = config();
   sim::Engine eng(m, cfg, n, 0.1);

@@ -9,8 +9,9 @@
 // BM_EngineScan/<scene>: as BM_Engine/<scene>/4096/1 with the task's 25 x 11 height scan (a full
 //   policy step of the task's physics).
 // BM_ContactsOff/<envs>/<threads>: contacts = false (no detection, no solve).
-// BM_Profile/<scene>: 4096 envs, 1 thread, EngineConfig::profile: ns per env physics step of each
-//   stage (actuation, kinematics, contacts, mass, bias, solve, integrate, outputs).
+// BM_Profile/<scene>: 4096 envs, 1 thread, EngineConfig::profile: each stage's share (%) of the step
+//   (actuation, kinematics, contacts, mass, bias, solve, integrate, outputs) and the wall ns per env
+//   physics step; the process CPU time of the row gives the absolute cost (shares x CPU / steps).
 // BM_ScalarFloat/<scene>: one env in the scalar float path (sim::step<float> with detection), for the
 //   lane speed-up.
 #include <benchmark/benchmark.h>
@@ -105,7 +106,7 @@ void report(benchmark::State& state, Workload& w, int decimation) {
 void BM_Engine(benchmark::State& state) {
   const int scene = int(state.range(0)), envs = int(state.range(1)), threads = int(state.range(2));
   Workload w(envs, threads, scene);
-  for (int k = 0; k < 25; ++k) w.step();  // settle (0.5 s) and warm up
+  for (int k = 0; k < 10; ++k) w.step();  // settle (0.2 s) and warm up
   w.eng->clear_profile();
   for (auto _ : state) w.step();
   report(state, w, w.eng->config().decimation);
@@ -122,7 +123,7 @@ BENCHMARK(BM_Engine)
 void BM_EngineScan(benchmark::State& state) {
   const int scene = int(state.range(0));
   Workload w(4096, 1, scene, true, false, true);
-  for (int k = 0; k < 25; ++k) w.step();
+  for (int k = 0; k < 10; ++k) w.step();
   for (auto _ : state) w.step();
   report(state, w, w.eng->config().decimation);
   state.counters["env_policy_steps/s"] = benchmark::Counter(double(state.iterations()) * w.n, benchmark::Counter::kIsRate);
@@ -143,26 +144,27 @@ BENCHMARK(BM_ContactsOff)->Args({4096, 1})->Args({4096, 2})->UseRealTime()->Meas
 void BM_Profile(benchmark::State& state) {
   const int scene = int(state.range(0));
   Workload w(4096, 1, scene, true, true);
-  for (int k = 0; k < 25; ++k) w.step();
+  for (int k = 0; k < 10; ++k) w.step();
   w.eng->clear_profile();
   for (auto _ : state) w.step();
   const sim::EngineProfile p = w.eng->profile();
   const double env_steps = double(p.block_steps) * sim::kLaneWidth;
-  auto ns = [&](double s) { return 1e9 * s / env_steps; };
-  state.counters["actuation_ns"] = ns(p.actuation);
-  state.counters["kinematics_ns"] = ns(p.kinematics);
-  state.counters["contacts_ns"] = ns(p.contacts);
-  state.counters["mass_ns"] = ns(p.mass);
-  state.counters["bias_ns"] = ns(p.bias);
-  state.counters["solve_ns"] = ns(p.solve);
-  state.counters["integrate_ns"] = ns(p.integrate);
-  state.counters["outputs_ns"] = ns(p.outputs);
-  state.counters["total_ns"] =
-      ns(p.actuation + p.kinematics + p.contacts + p.mass + p.bias + p.solve + p.integrate + p.outputs);
+  const double total = p.actuation + p.kinematics + p.contacts + p.mass + p.bias + p.solve + p.integrate + p.outputs;
+  // shares of the step (%) and the wall ns per env physics step
+  auto pct = [&](double s) { return 100.0 * s / total; };
+  state.counters["actuation%"] = pct(p.actuation);
+  state.counters["kinematics%"] = pct(p.kinematics);
+  state.counters["contacts%"] = pct(p.contacts);
+  state.counters["mass%"] = pct(p.mass);
+  state.counters["bias%"] = pct(p.bias);
+  state.counters["solve%"] = pct(p.solve);
+  state.counters["integrate%"] = pct(p.integrate);
+  state.counters["outputs%"] = pct(p.outputs);
+  state.counters["wall_ns/env_step"] = 1e9 * total / env_steps;
   state.counters["fcl/env_step"] = double(p.fcl_calls) / env_steps;
   state.SetLabel(scene_name(scene));
 }
-BENCHMARK(BM_Profile)->DenseRange(0, 2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Profile)->DenseRange(0, 2)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 
 // one env in the scalar float path with detection
 void BM_ScalarFloat(benchmark::State& state) {
