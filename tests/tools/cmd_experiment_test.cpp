@@ -75,6 +75,13 @@ TEST(CmdExperiment, TinyGridEndToEnd) {
   std::string header;
   std::getline(sum, header);
   EXPECT_EQ(header.rfind("method,seed,iterations,train_seconds,", 0), 0u) << header;
+  std::ifstream per_method(root / "methods.csv");
+  int method_rows = -1;
+  for (std::string l; std::getline(per_method, l);) {
+    ++method_rows;
+    if (method_rows == 1) EXPECT_EQ(l.rfind("lp,2,", 0), 0u) << l;
+  }
+  EXPECT_EQ(method_rows, 2);
   // the figures
   if (tools::find_plot_python().empty()) {
     EXPECT_NE(r.out.find("figures not drawn"), std::string::npos) << r.out;

@@ -268,6 +268,23 @@ ExperimentResult run_experiment(const ExperimentOptions& o) {
     res.runs.push_back(r);
     save_manifest();
   }
+  // per method: means over its seeds (console and methods.csv)
+  std::string methods = "method,seeds,mean_train_seconds,success_rate,mean_epte_sp_vx,mean_epte_sp_wz,mean_survival,mean_reward\n";
+  if (out) *out << fmt::format("{:<8} {:>5} {:>10} {:>8} {:>11} {:>11} {:>9}\n", "method", "seeds", "train [s]", "success",
+                               "EPTE-SP vx", "EPTE-SP wz", "survival");
+  for (const auto& m : o.methods) {
+    int n = 0;
+    double t = 0, sr = 0, vx = 0, wz = 0, sv = 0, rw = 0;
+    for (const auto& r : res.runs)
+      if (r.method == m) ++n, t += r.train_seconds, sr += r.success_rate, vx += r.mean_epte_vx, wz += r.mean_epte_wz,
+                         sv += r.mean_survival, rw += r.mean_reward;
+    if (!n) continue;
+    methods += fmt::format("{},{},{:.1f},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", m, n, t / n, sr / n, vx / n, wz / n, sv / n, rw / n);
+    if (out)
+      *out << fmt::format("{:<8} {:>5} {:>10.0f} {:>8.3f} {:>10.1f}% {:>10.1f}% {:>8.1f}%\n", m, n, t / n, sr / n, 100 * vx / n,
+                          100 * wz / n, 100 * sv / n);
+  }
+  write_file(root / "methods.csv", methods);
   if (o.plot) {
     res.plotted = plot_experiment(res.dir, res.plot_message);
   } else {

@@ -5,7 +5,9 @@
 //   experiment.json          the grid: task, config file, overrides, methods, seeds, task names, and per
 //                            run its folder, wall times and eval figures (rewritten after every run)
 //   summary.csv              method,seed,iterations,train_seconds,eval_seconds,success_rate,
-//                            mean_epte_sp_vx,mean_epte_sp_wz,mean_survival,mean_reward
+//                            mean_epte_sp_vx,mean_epte_sp_wz,mean_survival,mean_reward (per run; means
+//                            over the evaluated tasks)
+//   methods.csv              the same per method, means over its seeds (also printed at the end)
 //   <method>_seed<s>/        a `herd train` run folder (config.yaml, metrics.csv, curriculum.csv,
 //                            stages.csv, model_<it>.ckpt, train.log) with model_<it>_eval.csv / .json
 //   figures/*.png            tools/plot_experiment.py (Debian's python3-matplotlib)
