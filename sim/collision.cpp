@@ -275,7 +275,7 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
 // sphere_heightfield_contact<float> per lane, with the lane-specific steps (block indices, the
 // field's origin, the corner heights, the inside/below test) done per lane on that lane's field
 // and the triangle folding in lanes: the same float operations in the same order as the scalar path
-void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
+[[gnu::flatten]] void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
                                       const Lane& margin, Contact<Lane>& out) {
   using S = Lane;
   const int nv = cells + 1;

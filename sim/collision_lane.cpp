@@ -31,7 +31,7 @@ LaneCollisionWorkspace::LaneCollisionWorkspace(const Model& m, const ContactLayo
   }
 }
 
-void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const ContactParams& p,
+[[gnu::flatten]] void detect_contacts_lanes(const Model& m, const ContactLayout& layout, const ContactParams& p,
                            LaneCollisionWorkspace& ws, const Kinematics<Lane>& k, const Heightfield* const* fields,
                            Contact<Lane>* slots) {
   const CollisionWorkspace& cw = ws.scalar;

@@ -88,7 +88,7 @@ inline Vec3<S> select3(const Mask<S>& k, const Vec3<S>& a, const Vec3<S>& b) {
 }  // namespace
 
 template <class S>
-void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* c, int nslot, Vec3<S>* t1,
+[[gnu::flatten]] void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* c, int nslot, Vec3<S>* t1,
                       Vec3<S>* t2, S* J) {
   const int nv = m.nv;
   const Pose<S>& X0 = k.X_world[0];
@@ -128,7 +128,7 @@ void contact_jacobian(const Model& m, const Kinematics<S>& k, const Contact<S>* 
 }
 
 template <class S>
-void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
+[[gnu::flatten]] void delassus(const Model& m, const Workspace<S>& ws, const S* LD, const Contact<S>* c, int nslot, const S* J,
               S* MinvJt, S* A) {
   const int nv = m.nv, nrow = 3 * nslot;
   // MinvJt_r = M^-1 J_r^T by the tree-sparse LTDL solve (Featherstone 2008, Table 6.4)
@@ -234,7 +234,7 @@ inline void disc_update(const DiscBlock<S>& B, const S& w1, const S& w2, const S
 }  // namespace
 
 template <class S>
-S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, const S& mu, int iterations,
+[[gnu::flatten]] S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, const S& mu, int iterations,
       S* lambda) {
   if (nslot > kMaxPgsSlots)
     throw std::invalid_argument("pgs: " + std::to_string(nslot) + " contact slots, at most " +
@@ -283,7 +283,7 @@ S pgs(const Contact<S>* c, int nslot, const S* A, const S* b, const S* target, c
 }
 
 template <class S>
-void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, const Params<S>& p, State<S>& s,
+[[gnu::flatten]] void solve_contacts(const Model& m, const ContactSolverParams& sp, const S& dt, const Params<S>& p, State<S>& s,
                     StepWorkspace<S>& ws) {
   const int nv = m.nv, nslot = ws.nslot, nrow = ws.nrow;
   const Contact<S>* c = ws.contacts.data();
