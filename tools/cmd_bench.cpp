@@ -136,7 +136,7 @@ const bool registered = tools::register_command(
           "(N mjData, T std::threads, fixed partition) and reports medians (wall clock and CPU time); an engine "
           "stops repeating once its repetitions in the cell sum past --cell-budget (after at least one). A "
           "repetition steps every env the same number of times: --steps, or as many as make it last about "
-          "--cell-seconds, at least one (MuJoCo at 16384 envs: one step per env, 0.4-1.2 s). Full run: "
+          "--cell-seconds, at least one (MuJoCo at 16384 envs: one step per env, ~1-2 s). Full run: "
           "envs 1,64,1024,4096,16384, 5 repetitions of ~0.3 s, policy step at 4096 and 16384 envs; --quick: envs "
           "1,64,4096, 16 prototypes, 3 repetitions of ~0.1 s within 1.5 s, policy step at 4096 envs.");
       sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs) and shorter repetitions (< 60 s)");

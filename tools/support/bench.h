@@ -20,10 +20,12 @@
 // Herd/MuJoCo (fewer when an engine's repetitions sum past cell_budget: at least one); a repetition
 // steps every env the same number of physics steps. That number is
 // --steps when given, else it comes from a calibration run (one physics step per env for MuJoCo,
-// four for Herd, untimed for the results) so that a repetition lasts about cell_seconds, and it is
-// at least 1: MuJoCo at 16384 envs thus runs one step per env per repetition (~0.4-1.2 s). MuJoCo
-// steps N independent mjData with T std::threads over a fixed partition (MuJoCo 2.2.2 has no batch
-// API); Herd's engine splits its blocks over its own sim::ThreadPool of T threads.
+// one Engine::step for Herd; not part of the results) so that a repetition lasts about cell_seconds,
+// and it is at least 1: MuJoCo at 16384 envs thus runs one step per env per repetition (~1-2 s).
+// MuJoCo steps N independent mjData with T std::threads over a fixed partition (MuJoCo 2.2.2 has no
+// batch API); Herd's physics runs as Engine::step calls of `decimation` (4) physics steps without
+// the height scan (Herd's counts are multiples of 4), its blocks split over its own sim::ThreadPool
+// of T threads.
 // Reported per cell and engine: median steps/s by wall clock and by process CPU time, min and max,
 // contacts per env (robot-terrain contacts: MuJoCo's d->contact, Herd's active slots, at the end of
 // each repetition, averaged), the mean base height above the ground under it. The ratio per core is

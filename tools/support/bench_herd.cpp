@@ -61,8 +61,9 @@ class HerdBenchEnvs {
   int size() const { return eng_.num_envs(); }
   const sim::Engine& engine() const { return eng_; }
 
-  // `calls` Engine::step calls: targets from the workload's table (held `decimation` physics
-  // steps) or, with zero_actions, the default angles
+  // `calls` Engine::step calls (decimation physics steps each): the physics measurement holds each
+  // table target for decimation steps and counts physics steps; the policy step (zero_actions)
+  // holds the default angles and counts policy steps
   BenchTiming run(int calls, bool zero_actions) {
     const int dec = eng_.config().decimation;
     BenchTiming r;
@@ -73,7 +74,7 @@ class HerdBenchEnvs {
     }
     r.wall_s = wall_seconds() - w0;
     r.cpu_s = cpu_seconds() - c0;
-    r.env_steps = (long long)size() * calls;
+    r.env_steps = (long long)size() * calls * (zero_actions ? 1 : dec);
     return r;
   }
 
@@ -185,7 +186,8 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
       for (int t : o.threads) {
         // both engines start every cell from their settled prototypes
         MujocoBenchEnvs mj(ms, mjm.get(), w, mj_protos, *pool, n);
-        HerdBenchEnvs herd(m, w, herd_protos, n, t, 1, false);
+        // physics steps in Engine::step calls of `decimation` steps (a target is held that long)
+        HerdBenchEnvs herd(m, w, herd_protos, n, t, o.decimation, false);
         take_bytes(herd.engine(), false);
         // calibration (and warm-up: Herd's reset cleared its warm start)
         BenchCell hc, mc;
@@ -194,7 +196,8 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
         hc.scene = mc.scene = scene;
         hc.envs = mc.envs = n;
         hc.threads = mc.threads = t;
-        hc.steps_per_env = steps_per_rep(o, herd.run(4, false), n);
+        const int hcalls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
+        hc.steps_per_env = hcalls * o.decimation;
         mc.steps_per_env = steps_per_rep(o, mj.run(1, t), n);
         double hcon = 0.0, mcon = 0.0;
         // repetitions alternate which engine goes first; an engine past the cell budget stops
@@ -203,7 +206,7 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
           for (int side = 0; side < 2; ++side) {
             if ((side == 0) == (r % 2 == 0)) {
               if (r > 0 && hsum > o.cell_budget) continue;
-              hc.reps.push_back(herd.run(hc.steps_per_env, false));
+              hc.reps.push_back(herd.run(hcalls, false));
               hsum += hc.reps.back().wall_s;
               hcon += herd.contacts_per_env();
             } else {
