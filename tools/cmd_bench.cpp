@@ -18,6 +18,7 @@ namespace {
 
 struct Options {
   bool quick = false;
+  bool profile = false;
   std::string json;
   std::string scenes, envs, threads, policy_envs;
   std::string repeats, steps, cell_seconds, cell_budget, settle, prototypes, noise, seed;
@@ -98,6 +99,7 @@ tools::BenchOptions resolve(const Options& a) {
     if (s < 0) throw std::invalid_argument("--seed " + a.seed + " must be >= 0");
     o.seed = std::uint64_t(s);
   }
+  o.profile = a.profile;
   tools::check_bench_options(o);
   return o;
 }
@@ -140,6 +142,9 @@ const bool registered = tools::register_command(
           "envs 1,64,1024,4096,16384, 5 repetitions of ~0.3 s, policy step at 4096 and 16384 envs; --quick: envs "
           "1,64,4096, 16 prototypes, 3 repetitions of ~0.1 s within 1.5 s, policy step at 4096 envs.");
       sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs) and shorter repetitions (< 60 s)");
+      sub.add_flag("--profile", o->profile,
+                   "also time Herd's stages (sim::EngineProfile) in one extra repetition per scene at the largest "
+                   "--envs, 1 thread");
       sub.add_option("--json", o->json, "write the results as JSON to this file");
       sub.add_option("--scenes", o->scenes, "comma list of flat, rough, stairs, no_contacts (default: all)");
       sub.add_option("--envs", o->envs, "comma list of env counts (default 1,64,1024,4096,16384; quick 1,64,4096)");

@@ -52,7 +52,7 @@ const nlohmann::json* find(const nlohmann::json& list, const std::string& engine
 TEST(CmdBench, TinyRunWritesResultsRatiosPolicyAndMemory) {
   const std::string path = temp_path("herd_bench_test");
   const HerdRun r = herd("bench --scenes flat,no_contacts --envs 16 --threads 1,2 --steps 20 --repeats 2 "
-                         "--prototypes 4 --policy-envs 16 --json " + path, false);
+                         "--prototypes 4 --policy-envs 16 --profile --json " + path, false);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("ratio/core"), std::string::npos) << r.out;  // the printed table
   std::ifstream f(path);
@@ -123,6 +123,20 @@ TEST(CmdBench, TinyRunWritesResultsRatiosPolicyAndMemory) {
     threads.insert(p["threads"].get<int>());
   }
   EXPECT_EQ(threads, (std::set<int>{1, 2}));
+  // one profiled repetition per scene: stage shares sum to 1; contacts off means no FCL call
+  const auto& profile = j.at("profile");
+  ASSERT_EQ(profile.size(), 2u) << profile.dump(1);
+  for (const auto& p : profile) {
+    EXPECT_EQ(p["envs"].get<int>(), 16);
+    EXPECT_EQ(p["env_steps"].get<long long>(), 16 * 20);
+    double share = 0.0;
+    for (const char* stage : {"actuation", "kinematics", "contacts", "mass", "bias", "solve", "integrate", "outputs"}) {
+      ASSERT_TRUE(p["stages"].contains(stage)) << stage << " in " << p.dump();
+      share += p["stages"][stage]["share"].get<double>();
+    }
+    EXPECT_NEAR(share, 1.0, 1e-9) << p.dump();
+    if (p["scene"] == "no_contacts") EXPECT_EQ(p["fcl_calls_per_env_step"].get<double>(), 0.0);
+  }
   EXPECT_GT(j.at("memory").at("herd_bytes_per_env").get<double>(), 0.0);
   EXPECT_GT(j.at("memory").at("mujoco_bytes_per_env").get<double>(), 0.0);
   EXPECT_GE(j.at("lanes").get<int>(), 1);

@@ -385,7 +385,8 @@ nlohmann::json bench_json(const BenchReport& r) {
                   {"steps", o.steps},           {"settle_steps", o.settle_steps},
                   {"prototypes", o.prototypes}, {"noise", o.noise},
                   {"decimation", o.decimation}, {"policy_envs", o.policy_envs},
-                  {"seed", o.seed},             {"dt", 0.005}};
+                  {"seed", o.seed},             {"dt", 0.005},
+                  {"profile", o.profile}};
   j["results"] = json::array();
   for (const BenchCell& c : r.cells) {
     json reps = json::array();
@@ -424,6 +425,22 @@ nlohmann::json bench_json(const BenchReport& r) {
                                  {"physics_steps_per_s", p.env_steps_per_s() * o.decimation},
                                  {"steps_per_env", p.steps_per_env},
                                  {"repetitions", reps}});
+  }
+  j["profile"] = json::array();
+  for (const BenchProfileCell& p : r.profile) {
+    json stages = json::object();
+    double total = 0.0;
+    for (const auto& [name, sec] : p.stages) total += sec;
+    for (const auto& [name, sec] : p.stages)
+      stages[name] = {{"seconds", sec}, {"share", total > 0.0 ? sec / total : 0.0},
+                      {"us_per_env_step", p.env_steps > 0 ? 1e6 * sec / double(p.env_steps) : 0.0}};
+    j["profile"].push_back({{"engine", "herd"},
+                            {"scene", bench_scene_name(p.scene)},
+                            {"envs", p.envs},
+                            {"threads", p.threads},
+                            {"env_steps", p.env_steps},
+                            {"stages", stages},
+                            {"fcl_calls_per_env_step", p.env_steps > 0 ? double(p.fcl_calls) / double(p.env_steps) : 0.0}});
   }
   j["memory"] = {{"herd_bytes_per_env", r.herd_bytes_per_env},
                  {"herd_bytes_engine", {{"envs", r.herd_bytes_envs}, {"policy_step", r.herd_bytes_policy}}},
@@ -468,6 +485,20 @@ std::string bench_table(const BenchReport& r) {
     for (const BenchPolicyCell& p : r.policy)
       add("%-12s %6d %3d %14.0f %14.0f %16.0f\n", bench_scene_name(p.scene), p.envs, p.threads, p.env_steps_per_s(),
           p.env_steps_per_cpu_s(), p.env_steps_per_s() * o.decimation);
+  }
+  if (!r.profile.empty()) {
+    add("\nwhere Herd's physics time goes (sim::EngineProfile, share of the stage times; us per env step)\n");
+    add("%-12s %6s", "scene", "envs");
+    for (const auto& [name, sec] : r.profile[0].stages) add(" %10s", name.c_str());
+    add(" %9s %8s\n", "us/step", "fcl/step");
+    for (const BenchProfileCell& p : r.profile) {
+      double total = 0.0;
+      for (const auto& [name, sec] : p.stages) total += sec;
+      add("%-12s %6d", bench_scene_name(p.scene), p.envs);
+      for (const auto& [name, sec] : p.stages) add(" %9.1f%%", total > 0.0 ? 100.0 * sec / total : 0.0);
+      const double steps = double(std::max<long long>(p.env_steps, 1));
+      add(" %9.3f %8.3f\n", 1e6 * total / steps, double(p.fcl_calls) / steps);
+    }
   }
   add("\nbytes per env: herd %zu (sim::Engine State + scratch, %s engine of %d envs), mujoco %zu (mjData + buffer + "
       "stack)\n",

@@ -36,6 +36,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -71,6 +72,7 @@ struct BenchOptions {
   int decimation = 4;          // physics steps a target is held (and the policy step's decimation)
   std::vector<int> policy_envs = {4096, 16384};  // Herd's policy step at these N (empty: none)
   std::uint64_t seed = 1;      // fields, spawns and the target table
+  bool profile = false;        // also one profiled repetition of Herd per scene (largest N, 1 thread)
 };
 
 // the defaults above (the full run) and --quick: envs {1, 64, 4096}, 3 repetitions of ~0.1 s within
@@ -148,12 +150,23 @@ struct BenchPolicyCell {
   double env_steps_per_cpu_s() const;
 };
 
+// where Herd's physics time goes: sim::EngineProfile of one repetition (an engine of its own with
+// EngineConfig::profile, so the timed cells carry no timer overhead)
+struct BenchProfileCell {
+  BenchScene scene = BenchScene::Flat;
+  int envs = 0, threads = 1;
+  long long env_steps = 0;                      // physics env steps profiled
+  std::vector<std::pair<std::string, double>> stages;  // stage name, seconds (summed over threads)
+  long fcl_calls = 0;                           // body geoms handed to FCL
+};
+
 struct BenchReport {
   BenchOptions options;
   bool quick = false;
   std::vector<BenchCell> cells;
   std::vector<BenchRatio> ratios;
   std::vector<BenchPolicyCell> policy;
+  std::vector<BenchProfileCell> profile;
   std::size_t herd_bytes_per_env = 0;    // sim::Engine::bytes_per_env (State + scratch)
   int herd_bytes_envs = 0;               // ... of the engine with this many envs
   bool herd_bytes_policy = false;        // ... the policy-step engine (decimation 4, scan)

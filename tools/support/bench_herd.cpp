@@ -21,8 +21,10 @@ struct HerdPrototypes {
   std::vector<float> q, v;  // count x nq, count x nv
 };
 
-sim::EngineConfig engine_config(const BenchWorkload& w, int threads, int decimation, bool scan) {
+sim::EngineConfig engine_config(const BenchWorkload& w, int threads, int decimation, bool scan,
+                                bool profile = false) {
   sim::EngineConfig c;
+  c.profile = profile;
   c.decimation = decimation;
   c.threads = threads;
   c.contacts = w.contacts;
@@ -37,8 +39,8 @@ sim::EngineConfig engine_config(const BenchWorkload& w, int threads, int decimat
 class HerdBenchEnvs {
  public:
   HerdBenchEnvs(const sim::Model& m, const BenchWorkload& w, const HerdPrototypes& p, int envs, int threads,
-                int decimation, bool scan)
-      : w_(w), eng_(m, engine_config(w, threads, decimation, scan), envs, w.field.res()) {
+                int decimation, bool scan, bool profile = false)
+      : w_(w), eng_(m, engine_config(w, threads, decimation, scan, profile), envs, w.field.res()) {
     if (envs > w.max_envs)
       throw std::invalid_argument("herd bench: envs " + std::to_string(envs) + " exceed the workload's " +
                                   std::to_string(w.max_envs));
@@ -60,6 +62,7 @@ class HerdBenchEnvs {
 
   int size() const { return eng_.num_envs(); }
   const sim::Engine& engine() const { return eng_; }
+  sim::Engine& engine() { return eng_; }
 
   // `calls` Engine::step calls (decimation physics steps each): the physics measurement holds each
   // table target for decimation steps and counts physics steps; the policy step (zero_actions)
@@ -226,6 +229,26 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
         rep.cells.push_back(hc);
         rep.cells.push_back(mc);
       }
+    }
+
+    // one profiled repetition of the physics at the largest N, one thread
+    if (o.profile) {
+      const int n = max_physics_envs;
+      HerdBenchEnvs herd(m, w, herd_protos, n, 1, o.decimation, false, true);
+      const int calls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
+      herd.engine().clear_profile();
+      const BenchTiming t = herd.run(calls, false);
+      const sim::EngineProfile p = herd.engine().profile();
+      BenchProfileCell pc;
+      pc.scene = scene;
+      pc.envs = n;
+      pc.env_steps = t.env_steps;
+      pc.stages = {{"actuation", p.actuation}, {"kinematics", p.kinematics}, {"contacts", p.contacts},
+                   {"mass", p.mass},           {"bias", p.bias},             {"solve", p.solve},
+                   {"integrate", p.integrate}, {"outputs", p.outputs}};
+      pc.fcl_calls = p.fcl_calls;
+      say(std::string(bench_scene_name(scene)) + ": profiled " + std::to_string(t.env_steps) + " env steps");
+      rep.profile.push_back(pc);
     }
 
     // the policy step on the scenes with contacts
