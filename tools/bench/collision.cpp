@@ -4,7 +4,8 @@
 // DetectFloat/<terrain>:   the same stage in float (bodies still by FCL in double)
 // FclOnly/<terrain>:       detect_contacts_fcl, every primitive through the FCL path, culled
 // FclOnlyNoCull/<terrain>: every primitive through the FCL path, no cull
-// SphereFastPath:          one foot, the fast path alone
+// SphereFastPath/1, /0:    one foot, the fast path alone (rough level 3), block for max_margin / margin
+// SphereFcl:               one foot through the FCL path (its patch, FCL's point-triangle projection)
 // terrains: 0 = rough level 3, 1 = stairs_up level 2, 2 = flat. Counters: contacts and FCL calls
 // per step. The poses carry no velocity: the feet's margin is ContactParams::margin (the block is
 // sized for max_margin, as in the step). Report medians of CPU time.
@@ -136,7 +137,9 @@ void BM_FclOnlyNoCull(benchmark::State& state) { fcl_only(state, false); }
 void BM_SphereFastPath(benchmark::State& state) {
   Scene& s = scene(0);
   const int g = s.layout.sphere_geoms[0];
-  const int cells = sim::sphere_block_cells(robot::anymal_d_foot_radius, s.p.max_margin, s.hf.res());
+  // Arg 1: the block for max_margin (3 x 3 cells, the step's); Arg 0: for margin alone (2 x 2)
+  const double mg = state.range(0) ? s.p.max_margin : s.p.margin;
+  const int cells = sim::sphere_block_cells(robot::anymal_d_foot_radius, mg, s.hf.res());
   sim::Contact<double> c;
   long i = 0;
   for (auto _ : state) {
@@ -147,11 +150,26 @@ void BM_SphereFastPath(benchmark::State& state) {
   }
 }
 
+void BM_SphereFcl(benchmark::State& state) {
+  Scene& s = scene(0);
+  const int g = s.layout.sphere_geoms[0];
+  sim::CollisionWorkspace ws(s.m, s.layout, s.p, s.hf.res());
+  sim::Contact<double> c;
+  long i = 0;
+  for (auto _ : state) {
+    const sim::Pose<double> X = sim::geom_pose(s.m, s.kd[i % kPoses], g);
+    benchmark::DoNotOptimize(sim::fcl_geom_contacts(s.m, s.p, *ws.fcl, g, X, s.hf, true, &c, 1));
+    benchmark::DoNotOptimize(c);
+    ++i;
+  }
+}
+
 BENCHMARK(BM_Detect)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_DetectFloat)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_FclOnly)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_FclOnlyNoCull)->Arg(2)->Arg(0)->Arg(1);
-BENCHMARK(BM_SphereFastPath);
+BENCHMARK(BM_SphereFastPath)->Arg(1)->Arg(0);
+BENCHMARK(BM_SphereFcl);
 
 }  // namespace
 
