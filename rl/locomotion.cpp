@@ -5,10 +5,11 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <thread>
+#include <vector>
 
 #include "robot/anymal_d.h"
 #include "rl/locomotion_physics.h"
+#include "sim/thread_pool.h"
 #include "terrain/height_scan.h"
 
 namespace rl {
@@ -39,8 +40,6 @@ struct EnvBook {
   double last_action[12] = {};
   double last_joint_vel[12] = {};
   double sums[kNumRewardTerms] = {};
-  double air[4] = {};
-  bool contact[4] = {};
   EnvRng rng;
 };
 
@@ -50,47 +49,49 @@ struct LocomotionImpl {
   LocomotionConfig cfg;
   const terrain::TerrainSet* terrain;
   TaskSource* source;
-  int n, nobs, nthreads;
+  int n, nobs;
   uint64_t seed;
+  sim::ThreadPool pool;  // rewards, resets and observations per env
   Physics phys;
   terrain::HeightScan scan;
   std::vector<double> q_default;
   std::vector<EnvBook> book;
-  std::vector<float> obs, rew;
+  std::vector<float> obs, rew, targets;
   std::vector<uint8_t> done, timeout, term;
   std::vector<StepTrace> traces;
   std::vector<EpisodeRecord> finished;
 
   LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
                  uint64_t sd, TaskSource& src, int threads)
-      : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), nthreads(std::max(1, threads)),
-        seed(sd), phys(m, c, num_envs, threads), q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs),
-        obs(size_t(nobs) * num_envs), rew(num_envs), done(num_envs), timeout(num_envs), term(num_envs),
-        traces(num_envs) {
-    if (t.keys().empty()) throw std::invalid_argument("rl::Locomotion: the terrain set has no field");
-    phys.prepare(t.field(t.keys()[0]).res());
+      : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), seed(sd),
+        pool(std::max(1, threads)), phys(m, c, num_envs, threads, first_field(t).res()),
+        q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
+        rew(num_envs), targets(size_t(num_envs) * kNumActions), done(num_envs), timeout(num_envs),
+        term(num_envs), traces(num_envs) {
+    finished.reserve(n);
     for (int e = 0; e < n; ++e) {
       book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
       // start-up randomization: friction, added base mass
       const Randomization& r = cfg.randomization;
-      phys.params(e).mu = float(book[e].rng.uniform(r.friction_lo, r.friction_hi));
-      phys.params(e).added_base_mass = float(book[e].rng.uniform(r.added_mass_lo, r.added_mass_hi));
+      const double mu = book[e].rng.uniform(r.friction_lo, r.friction_hi);
+      const double mass = book[e].rng.uniform(r.added_mass_lo, r.added_mass_hi);
+      phys.set_params(e, float(mu), float(mass));
     }
+  }
+
+  static const sim::Heightfield& first_field(const terrain::TerrainSet& t) {
+    if (t.keys().empty()) throw std::invalid_argument("rl::Locomotion: the terrain set has no field");
+    return t.field(t.keys()[0]);
   }
 
   double dt() const { return cfg.physics_dt * cfg.decimation; }
   int max_len() const { return int(std::lround(cfg.episode_length_s / dt())); }
 
+  // f(lo, hi) over the pool's fixed partition of the envs
   template <class F>
   void parallel(F&& f) {
-    if (nthreads == 1 || n < 2 * nthreads) {
-      f(0, 0, n);
-      return;
-    }
-    std::vector<std::thread> pool;
-    for (int t = 0; t < nthreads; ++t)
-      pool.emplace_back([&, t] { f(t, int(int64_t(n) * t / nthreads), int(int64_t(n) * (t + 1) / nthreads)); });
-    for (auto& th : pool) th.join();
+    auto fn = [&f](int, int lo, int hi) { f(lo, hi); };
+    pool.run(n, fn);
   }
 
   // a new episode of env e on its (already chosen) task
@@ -108,25 +109,28 @@ struct LocomotionImpl {
     std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
     std::fill(std::begin(b.last_joint_vel), std::end(b.last_joint_vel), 0.0);
     std::fill(std::begin(b.sums), std::end(b.sums), 0.0);
-    std::fill(std::begin(b.air), std::end(b.air), 0.0);
-    std::fill(std::begin(b.contact), std::end(b.contact), false);
     // spawn: uniform in the terrain's spawn square, base at spawn height above the surface
     const double half = terrain->spawn_half_extent(info.terrain);
     const double x = b.rng.uniform(-half, half), y = b.rng.uniform(-half, half);
     const sim::Heightfield& hf = terrain->field(info.terrain);
     const double z = hf.height(x, y) + robot::anymal_d_spawn_height;
     const double yaw = cfg.random_yaw ? b.rng.uniform(-M_PI, M_PI) : 0.0;
-    phys.reset(e, x, y, z, yaw, q_default.data(), &hf);
+    float q[7 + kNumActions] = {float(x), float(y), float(z), float(std::cos(0.5 * yaw)), 0.0f, 0.0f,
+                                float(std::sin(0.5 * yaw))};
+    for (int j = 0; j < kNumActions; ++j) q[7 + j] = float(q_default[j]);
+    phys.set_field(e, &hf);
+    phys.reset(e, q);
   }
 
   void observe(int e) {
     EnvBook& b = book[e];
-    const double* q = phys.q(e);
-    const double* v = phys.v(e);
+    const float* q = phys.q(e);
+    const float* v = phys.v(e);
+    const double quat[4] = {q[3], q[4], q[5], q[6]};
     ObsInput in;
-    in.lin_vel_b = rotate_to_base(q + 3, {v[0], v[1], v[2]});
+    in.lin_vel_b = rotate_to_base(quat, {v[0], v[1], v[2]});
     in.ang_vel_b = {v[3], v[4], v[5]};
-    in.gravity_b = rotate_to_base(q + 3, {0.0, 0.0, -1.0});
+    in.gravity_b = rotate_to_base(quat, {0.0, 0.0, -1.0});
     in.command = {b.command[0], b.command[1], b.command[2]};
     for (int j = 0; j < 12; ++j) {
       in.joint_pos_rel[j] = q[7 + j] - q_default[j];
@@ -136,7 +140,7 @@ struct LocomotionImpl {
     float hs[275];
     if (cfg.height_scan) {
       const double yaw = terrain::yaw_of_quat(q[3], q[4], q[5], q[6]);
-      scan.scan(*phys.field(e), q[0], q[1], q[2], yaw, hs);
+      scan.scan(*phys.field(e), double(q[0]), double(q[1]), double(q[2]), yaw, hs);
       in.height = hs;
     }
     float* o = obs.data() + size_t(e) * nobs;
@@ -144,37 +148,18 @@ struct LocomotionImpl {
     add_observation_noise(cfg, o, [&] { return b.rng.uniform(); });
   }
 
-  // one policy step of env e (thread t): physics, pushes, rewards, flags
-  void step_env(int t, int e, const float* a) {
+  // env e after the physics step: rewards, flags, trace
+  void score_env(int e, const float* a) {
     EnvBook& b = book[e];
-    double target[12];
-    for (int j = 0; j < 12; ++j) target[j] = q_default[j] + cfg.action_scale * double(a[j]);
-    bool base_contact = false;
-    int collisions = 0;
-    double air_sum = 0;
-    FeetAirTime feet;
-    for (int f = 0; f < 4; ++f) feet.air[f] = b.air[f], feet.contact[f] = b.contact[f];
-    for (int d = 0; d < cfg.decimation; ++d) {
-      const ContactSummary cs = phys.substep(t, e, target);
-      base_contact = base_contact || cs.base_force > cfg.base_contact_threshold;
-      air_sum += feet.update(cs.foot_contact, cfg.physics_dt, cfg.air_time_target);
-      collisions = std::max(collisions, cs.collisions);  // bodies in contact, max over the substeps
-    }
-    for (int f = 0; f < 4; ++f) b.air[f] = feet.air[f], b.contact[f] = feet.contact[f];
     b.length += 1;
-    // pushes: add +- push_vel to the world x-y base velocity
-    if (cfg.randomization.push && b.length >= b.push_next) {
-      const Randomization& r = cfg.randomization;
-      phys.add_base_velocity(e, b.rng.uniform(-r.push_vel, r.push_vel), b.rng.uniform(-r.push_vel, r.push_vel));
-      b.push_next = b.length + int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
-    }
-    const double* q = phys.q(e);
-    const double* v = phys.v(e);
+    const float* q = phys.q(e);
+    const float* v = phys.v(e);
+    const double quat[4] = {q[3], q[4], q[5], q[6]};
     RewardInput in;
     in.command = {b.command[0], b.command[1], b.command[2]};
-    in.lin_vel_b = rotate_to_base(q + 3, {v[0], v[1], v[2]});
+    in.lin_vel_b = rotate_to_base(quat, {v[0], v[1], v[2]});
     in.ang_vel_b = {v[3], v[4], v[5]};
-    const double* tau = phys.joint_torque(e);
+    const float* tau = phys.joint_torque(e);
     for (int j = 0; j < 12; ++j) {
       in.joint_vel[j] = v[6 + j];
       in.joint_acc[j] = (v[6 + j] - b.last_joint_vel[j]) / dt();
@@ -182,8 +167,8 @@ struct LocomotionImpl {
       in.action[j] = a[j];
       in.last_action[j] = b.last_action[j];
     }
-    in.collisions = collisions;
-    in.air_time_sum = air_sum;
+    in.collisions = phys.collisions(e);
+    in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;
     std::array<double, kNumRewardTerms> r;
     reward_terms(cfg, in, dt(), r);
     double total = 0;
@@ -191,7 +176,7 @@ struct LocomotionImpl {
     for (int j = 0; j < 12; ++j) b.last_action[j] = a[j], b.last_joint_vel[j] = v[6 + j];
     // a state that is not finite ends the episode as a fall (reported through the trace)
     const bool finite = std::isfinite(total) && std::isfinite(q[2]);
-    const bool terminated = base_contact || !finite;
+    const bool terminated = phys.base_force(e) > cfg.base_contact_threshold || !finite;
     rew[e] = float(finite ? total : 0.0);
     term[e] = terminated;
     timeout[e] = !terminated && b.length >= max_len();
@@ -203,6 +188,17 @@ struct LocomotionImpl {
     tr.ang_vel_b = in.ang_vel_b;
     tr.done = done[e];
     tr.terminated = terminated;
+  }
+
+  // a push when env e's interval is due: +- push_vel on the world x-y base velocity
+  void push_env(int e) {
+    EnvBook& b = book[e];
+    const Randomization& r = cfg.randomization;
+    if (!r.push || b.length < b.push_next) return;
+    const float* v = phys.v(e);
+    const double dvx = b.rng.uniform(-r.push_vel, r.push_vel), dvy = b.rng.uniform(-r.push_vel, r.push_vel);
+    phys.set_base_velocity(e, {float(v[0] + dvx), float(v[1] + dvy), v[2]});
+    b.push_next = b.length + int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
   }
 };
 
@@ -229,28 +225,42 @@ int Locomotion::task(int env) const { return impl_->book.at(env).task; }
 int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
 double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
 
-void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) { impl_->phys.set_base_velocity(env, v); }
-
-void Locomotion::set_base_position(int env, const std::array<double, 3>& p) { impl_->phys.set_base_position(env, p); }
+void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("set_base_velocity: env " + std::to_string(env));
+  impl_->phys.set_base_velocity(env, {float(v[0]), float(v[1]), float(v[2])});
+}
 
 void Locomotion::reset() {
   LocomotionImpl& I = *impl_;
   for (int e = 0; e < I.n; ++e) I.book[e].task = I.source->next_task(e);
-  I.parallel([&](int, int lo, int hi) {
-    for (int e = lo; e < hi; ++e) I.reset_env(e), I.observe(e);
+  for (int e = 0; e < I.n; ++e) I.reset_env(e);
+  I.parallel([&](int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.observe(e);
   });
   I.finished.clear();
 }
 
 void Locomotion::step(const float* actions) {
   LocomotionImpl& I = *impl_;
-  I.parallel([&](int t, int lo, int hi) {
-    for (int e = lo; e < hi; ++e) I.step_env(t, e, actions + size_t(e) * kNumActions);
+  // q* = q_default + action_scale a, then one physics step of every env
+  I.parallel([&](int lo, int hi) {
+    for (int e = lo; e < hi; ++e)
+      for (int j = 0; j < kNumActions; ++j)
+        I.targets[size_t(e) * kNumActions + j] =
+            float(I.q_default[j] + I.cfg.action_scale * double(actions[size_t(e) * kNumActions + j]));
   });
-  // serial: record the finished episodes and draw their next tasks (the TaskSource is not thread-safe)
+  I.phys.step(I.targets.data());
+  I.parallel([&](int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.score_env(e, actions + size_t(e) * kNumActions);
+  });
+  // serial: record the finished episodes, draw their next tasks (the TaskSource is not thread-safe),
+  // reset them (the physics' per-env set-up is not thread-safe), push the others when due
   I.finished.clear();
   for (int e = 0; e < I.n; ++e) {
-    if (!I.done[e]) continue;
+    if (!I.done[e]) {
+      I.push_env(e);
+      continue;
+    }
     EnvBook& b = I.book[e];
     EpisodeRecord r;
     r.env = e;
@@ -262,18 +272,16 @@ void Locomotion::step(const float* actions) {
     r.command = {b.command[0], b.command[1], b.command[2]};
     I.finished.push_back(r);
     b.task = I.source->next_task(e);
+    I.reset_env(e);
   }
-  I.parallel([&](int, int lo, int hi) {
-    for (int e = lo; e < hi; ++e) {
-      if (I.done[e]) I.reset_env(e);
-      I.observe(e);
-    }
+  I.parallel([&](int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.observe(e);
   });
 }
 
 std::string Locomotion::save_state() const {
   const LocomotionImpl& I = *impl_;
-  std::string out = "HERDLOCO1";
+  std::string out = "HERDLOCO2";
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
   const int32_t hdr[2] = {I.n, I.nobs};
   put(hdr, sizeof hdr);
@@ -293,7 +301,7 @@ void Locomotion::load_state(const std::string& blob) {
   };
   char magic[9];
   get(magic, 9);
-  if (std::memcmp(magic, "HERDLOCO1", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
+  if (std::memcmp(magic, "HERDLOCO2", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
   int32_t hdr[2];
   get(hdr, sizeof hdr);
   if (hdr[0] != I.n || hdr[1] != I.nobs)
@@ -305,9 +313,8 @@ void Locomotion::load_state(const std::string& blob) {
   get(book.data(), book.size() * sizeof(EnvBook));
   get(obs.data(), obs.size() * sizeof(float));
   for (const EnvBook& b : book) I.source->task_info(b.task);  // throws on a task id the source lacks
-  std::vector<const sim::Heightfield*> fields(I.n);
-  for (int e = 0; e < I.n; ++e) fields[e] = &I.terrain->field(I.source->task_info(book[e].task).terrain);
-  I.phys.load(blob, at, fields);
+  I.phys.load(blob, at);
+  for (int e = 0; e < I.n; ++e) I.phys.set_field(e, &I.terrain->field(I.source->task_info(book[e].task).terrain));
   if (at != blob.size()) throw std::runtime_error("locomotion state: trailing bytes");
   I.book = std::move(book);
   I.obs = std::move(obs);

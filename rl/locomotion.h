@@ -2,15 +2,16 @@
 //
 // One policy step (Locomotion::step), per env:
 //   action     q* = q_default + action_scale a (a = the raw policy output, also "last action")
-//   physics    `decimation` physics steps through the DC motor (sim/step.h), contact bookkeeping
-//              per physics step: foot contacts and air time, base contact, thigh/shank contacts
-//   pushes     every push interval (uniform in [10, 15] s, per env) the base's world x-y velocity
-//              gets +- push_vel (uniform)
+//   physics    one rl::Physics step of every env: `decimation` physics steps through the DC motor
+//              with contact bookkeeping per physics step (foot air time, base contact, thigh/shank
+//              contacts); then per env, in parallel:
 //   reward     each SPEC §4 term times its weight times the policy dt; per-term episode sums
 //   done       terminated (base contact) or time-out (episode_length_s); the time-out flag is set
 //              only when the episode was not terminated at the same step (time-outs bootstrap)
 //   reset      finished envs take a new task from the TaskSource, a command drawn uniformly inside
 //              the task's |cmd| intervals with a uniform random sign, a spawn of the task's terrain
+//   pushes     (IsaacLab's interval event, after the reward) every push interval (uniform in
+//              [10, 15] s, per env) the base's world x-y velocity gets +- push_vel (uniform)
 //   observe    SPEC §4's order, IsaacLab's uniform noise; the height scan when enabled
 // Randomness is per env (a splitmix64 stream seeded from (seed, env)), so results do not depend on
 // the number of threads. The rl module knows no curriculum: task ids and command intervals come
@@ -33,7 +34,12 @@ struct RewardWeights {
   double track_ang_vel_z = 0.5;      // phi(w*_z - w_z)
   double lin_vel_z = 4.0;            // -v_z^2
   double ang_vel_xy = 0.05;          // -|w_xy|^2
-  double joint_motion = 0.001;       // -|qddot|^2 - |qdot|^2
+  // the paper's "joint motion" -|qddot|^2 - |qdot|^2 at 0.001 is split in two weights: with qddot in
+  // rad/s^2 (finite difference over the policy dt) 0.001 |qddot|^2 is ~1e4 x the tracking reward under
+  // the initial policy and PPO cannot learn (measured: -25 vs +0.01 per second of episode). The
+  // acceleration takes legged_gym / IsaacLab's dof_acc_l2 weight, the velocity keeps the paper's.
+  double joint_acc = 2.5e-7;         // -|qddot|^2 (IsaacLab's dof_acc_l2)
+  double joint_vel = 0.001;          // -|qdot|^2 (the paper's weight)
   double joint_torque = 0.00002;     // -|tau|^2
   double action_rate = 0.25;         // -|a_t - a_{t-1}|^2
   double collisions = 0.001;         // -(thigh and shank bodies in contact)
@@ -41,7 +47,7 @@ struct RewardWeights {
 };
 
 enum RewardTerm {
-  kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointMotion, kJointTorque, kActionRate,
+  kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate,
   kCollisions, kFeetAirTime, kNumRewardTerms
 };
 // the config key and log name of a term (IsaacLab's spelling where it has the term)
@@ -134,12 +140,16 @@ struct RewardInput {
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out);
 
-// foot air time (IsaacLab's ContactSensor track_air_time): per physics step, feet in contact
-// end their air phase; returns the sum over feet that touched down in this step of (t_air - target)
+// foot air time (IsaacLab's ContactSensor track_air_time) per physics step: a foot in contact ends
+// its air phase; touchdowns and the air time they ended accumulate until the caller clears them
+// (once per policy step). The air-time reward is touchdown_air - touchdowns * air_time_target.
 struct FeetAirTime {
   std::array<double, 4> air{};       // s in the air so far (0 while in contact)
   std::array<bool, 4> contact{};     // contact at the last update
-  double update(const std::array<bool, 4>& in_contact, double dt, double target);
+  int touchdowns = 0;                // since the last clear
+  double touchdown_air = 0.0;        // s: summed air time of those touchdowns (the touchdown step counts as air)
+  void update(const std::array<bool, 4>& in_contact, double dt);
+  void clear_touchdowns() { touchdowns = 0, touchdown_air = 0.0; }
 };
 
 // world <- base rotation of a quaternion (w, x, y, z) applied transposed: R^T x
@@ -198,9 +208,8 @@ class Locomotion {
   // base height and joint state of env (play)
   double base_height(int env) const;
 
-  // test hooks: one env's base velocity (world) and base position (world)
+  // overwrite one env's base linear velocity (world frame), e.g. a push from a test or a tool
   void set_base_velocity(int env, const std::array<double, 3>& v_world);
-  void set_base_position(int env, const std::array<double, 3>& p_world);
 
   // every env's state, RNG and episode bookkeeping as bytes (a checkpoint's blob); load_state
   // throws std::runtime_error on a blob of another size or layout

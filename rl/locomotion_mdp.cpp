@@ -10,7 +10,8 @@ namespace rl {
 
 const char* reward_term_name(int term) {
   static const char* names[kNumRewardTerms] = {"track_lin_vel_xy_exp", "track_ang_vel_z_exp", "lin_vel_z_l2",
-                                               "ang_vel_xy_l2",        "joint_motion_l2",     "dof_torques_l2",
+                                               "ang_vel_xy_l2",        "dof_acc_l2",          "dof_vel_l2",
+                                               "dof_torques_l2",
                                                "action_rate_l2",       "undesired_contacts",  "feet_air_time"};
   if (term < 0 || term >= kNumRewardTerms) throw std::out_of_range("reward term " + std::to_string(term));
   return names[term];
@@ -39,7 +40,7 @@ void validate(const LocomotionConfig& c) {
           c.foot_contact_threshold, "must be >= 0");
   require(std::isfinite(c.air_time_target), "air_time_target", c.air_time_target, "must be finite");
   const RewardWeights& w = c.rewards;
-  for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_motion, w.joint_torque,
+  for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_acc, w.joint_vel, w.joint_torque,
                    w.action_rate, w.collisions, w.feet_air_time})
     require(std::isfinite(x), "rewards.<weight>", x, "every weight must be finite");
   const ObsNoise& n = c.noise;
@@ -98,7 +99,8 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kTrackAngVelZ] = w.track_ang_vel_z * std::exp(-e_ang / 0.25);
   out[kLinVelZ] = -w.lin_vel_z * sq(in.lin_vel_b[2]);
   out[kAngVelXy] = -w.ang_vel_xy * (sq(in.ang_vel_b[0]) + sq(in.ang_vel_b[1]));
-  out[kJointMotion] = -w.joint_motion * (sum_sq(in.joint_acc) + sum_sq(in.joint_vel));
+  out[kJointAcc] = -w.joint_acc * sum_sq(in.joint_acc);
+  out[kJointVel] = -w.joint_vel * sum_sq(in.joint_vel);
   out[kJointTorque] = -w.joint_torque * sum_sq(in.joint_torque);
   out[kActionRate] = -w.action_rate * rate;
   out[kCollisions] = -w.collisions * in.collisions;
@@ -106,15 +108,13 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   for (double& x : out) x *= dt;
 }
 
-double FeetAirTime::update(const std::array<bool, 4>& in_contact, double dt, double target) {
-  double sum = 0;
+void FeetAirTime::update(const std::array<bool, 4>& in_contact, double dt) {
   for (int f = 0; f < 4; ++f) {
-    // a touchdown ends the air phase: (t_air - target) once
-    if (in_contact[f] && !contact[f]) sum += air[f] + dt - target;
+    // a touchdown ends the air phase
+    if (in_contact[f] && !contact[f]) touchdowns += 1, touchdown_air += air[f] + dt;
     air[f] = in_contact[f] ? 0.0 : air[f] + dt;
     contact[f] = in_contact[f];
   }
-  return sum;
 }
 
 std::array<double, 3> rotate_to_base(const double* q, const std::array<double, 3>& x) {

@@ -1,16 +1,33 @@
-// The scalar float path per env behind rl::Physics (see the header: the engine replaces this file).
+// rl::Physics on the scalar float path (sim/step.h's stages per env), envs split over a
+// sim::ThreadPool by its fixed partition: per-part scratch, per-env State, Params and outputs.
 #include "rl/locomotion_physics.h"
 
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 #include "sim/state.h"
 #include "sim/step.h"
+#include "sim/thread_pool.h"
 
 namespace rl {
+
+namespace {
+
+// per-env outputs and foot bookkeeping (plain data: saved byte for byte with the state)
+struct EnvOut {
+  float tau[12] = {};
+  FeetAirTime feet;
+  float base_force = 0.0f;
+  int collisions = 0;
+};
+
+float norm(const sim::Vec3<float>& f) { return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z); }
+
+}  // namespace
 
 struct PhysicsImpl {
   const sim::Model* m;
@@ -18,146 +35,140 @@ struct PhysicsImpl {
   sim::SimParams sp;
   sim::ContactLayout layout;
   int n;
+  double res;
+  sim::ThreadPool pool;
   std::vector<sim::State<float>> state;
   std::vector<sim::Params<float>> prm;
-  std::vector<Physics::EnvParams> eprm;
   std::vector<const sim::Heightfield*> fields;
-  std::vector<sim::StepWorkspace<float>> ws;       // per thread
-  std::vector<sim::CollisionWorkspace> cws;        // per thread
-  std::vector<double> qd, vd, tau;                 // n x nq, n x nv, n x 12 (double copies)
-  std::array<int, 4> foot_slot{};                  // sphere slot of LF, RF, LH, RH
-  std::vector<char> leg_body;                      // per body: 1 for thighs and shanks
-  double res = 0.0;
+  std::vector<EnvOut> out;
+  std::vector<sim::StepWorkspace<float>> ws;  // per pool part
+  std::vector<sim::CollisionWorkspace> cws;   // per pool part
+  std::array<int, 4> foot_slot{};             // sphere slot of LF, RF, LH, RH
+  std::vector<uint8_t> is_foot_slot;          // per slot
+  std::vector<uint8_t> leg_body;              // per body: 1 for thighs and shanks
+  std::vector<uint8_t> touched;               // per part x nbody: scratch of collisions()
+  const float* targets = nullptr;
 
-  PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, int threads)
-      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs) {
+  PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, int threads, double field_res)
+      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res), pool(std::max(1, threads)) {
     sp.dt = c.physics_dt;
     sim::check_sim_params(sp);
-    const int nt = std::max(1, threads);
     state.reserve(n);
     for (int e = 0; e < n; ++e) state.emplace_back(model, layout);
     prm.resize(n);
-    eprm.resize(n);
+    for (auto& p : prm) p.kp = float(c.kp), p.kd = float(c.kd);
     fields.assign(n, nullptr);
-    for (int t = 0; t < nt; ++t) ws.emplace_back(model, layout);
-    qd.assign(size_t(n) * model.nq, 0.0);
-    vd.assign(size_t(n) * model.nv, 0.0);
-    tau.assign(size_t(n) * 12, 0.0);
+    out.resize(n);
+    for (int t = 0; t < pool.size(); ++t) {
+      ws.emplace_back(model, layout);
+      cws.emplace_back(model, layout, sp.contact, field_res);
+    }
     // the feet: the sphere slot of each leg's foot geom
     const std::array<int, 4> feet = robot::anymal_d_foot_geoms(model);
+    is_foot_slot.assign(layout.nslot, 0);
     for (int f = 0; f < 4; ++f) {
       foot_slot[f] = -1;
       for (size_t k = 0; k < layout.sphere_geoms.size(); ++k)
         if (layout.sphere_geoms[k] == feet[f]) foot_slot[f] = int(k);
       if (foot_slot[f] < 0) throw std::invalid_argument("rl::Physics: foot geom " + model.geom_name[feet[f]] + " has no sphere slot");
+      is_foot_slot[foot_slot[f]] = 1;
     }
     leg_body.assign(model.nbody, 0);
     for (int b = 0; b < model.nbody; ++b) {
       const std::string& name = model.body_name[b];
       leg_body[b] = name.find("THIGH") != std::string::npos || name.find("SHANK") != std::string::npos;
     }
+    touched.assign(size_t(pool.size()) * model.nbody, 0);
   }
 
-
-  void mirror(int e) {
-    const sim::State<float>& s = state[e];
-    for (int i = 0; i < m->nq; ++i) qd[size_t(e) * m->nq + i] = s.q[i];
-    for (int i = 0; i < m->nv; ++i) vd[size_t(e) * m->nv + i] = s.v[i];
+  // one policy step of env e with the scratch of part t
+  void step_env(int t, int e) {
+    sim::State<float>& s = state[e];
+    sim::StepWorkspace<float>& w = ws[t];
+    EnvOut& o = out[e];
+    const float* u = targets + size_t(e) * 12;
+    uint8_t* hit = touched.data() + size_t(t) * m->nbody;
+    std::fill(hit, hit + m->nbody, 0);
+    o.base_force = 0.0f;
+    o.feet.clear_touchdowns();
+    for (int d = 0; d < cfg.decimation; ++d) {
+      // kinematics for detection, detection, then the remaining stages
+      sim::stage_kinematics(*m, sp, prm[e], s, w);
+      sim::detect_contacts(*m, layout, sp.contact, cws[t], w.dyn.kin, *fields[e], w.contacts.data());
+      sim::step_given_contacts(*m, sp, prm[e], s, w, sim::Drive::JointTarget, u);
+      // contacts: base force, thigh/shank bodies touched by non-foot slots, foot touchdowns
+      for (int k = 0; k < layout.nslot; ++k) {
+        const int b = w.contacts[k].body;
+        if (b < 0 || is_foot_slot[k]) continue;
+        const float f = norm(w.slot_force[k]);
+        if (b == 0) o.base_force = std::max(o.base_force, f);
+        if (leg_body[b] && f > cfg.collision_threshold) hit[b] = 1;
+      }
+      // IsaacLab's ContactSensor air time at physics rate: a touchdown ends the air phase
+      std::array<bool, 4> in_contact;
+      for (int f = 0; f < 4; ++f) in_contact[f] = norm(w.slot_force[foot_slot[f]]) > cfg.foot_contact_threshold;
+      o.feet.update(in_contact, cfg.physics_dt);
+    }
+    for (int j = 0; j < 12; ++j) o.tau[j] = w.tau[6 + j];
+    o.collisions = 0;
+    for (int b = 0; b < m->nbody; ++b) o.collisions += hit[b];
   }
 };
 
-Physics::Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads)
-    : impl_(std::make_unique<PhysicsImpl>(m, c, num_envs, num_threads)) {
+Physics::Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads, double field_res) {
   if (m.njnt != 12) throw std::invalid_argument("rl::Physics: the model has " + std::to_string(m.njnt) + " joints, not 12");
+  impl_ = std::make_unique<PhysicsImpl>(m, c, num_envs, num_threads, field_res);
 }
 Physics::~Physics() = default;
 
-void Physics::prepare(double field_res) {
-  PhysicsImpl& I = *impl_;
-  I.cws.clear();
-  for (size_t t = 0; t < I.ws.size(); ++t) I.cws.emplace_back(*I.m, I.layout, I.sp.contact, field_res);
-  I.res = field_res;
-}
+int Physics::num_envs() const { return impl_->n; }
+int Physics::nq() const { return impl_->m->nq; }
+int Physics::nv() const { return impl_->m->nv; }
 
-Physics::EnvParams& Physics::params(int e) { return impl_->eprm.at(e); }
-
-void Physics::reset(int e, double x, double y, double z, double yaw, const double* q_joint, const sim::Heightfield* hf) {
+void Physics::set_field(int e, const sim::Heightfield* hf) {
   PhysicsImpl& I = *impl_;
-  // one resolution for every field: the collision scratch is sized for it (prepare)
+  // one resolution for every field: the collision scratch is sized for it
   if (hf->res() != I.res)
     throw std::invalid_argument("rl::Physics: a field of resolution " + std::to_string(hf->res()) +
-                                " m, the collision scratch was prepared for " + std::to_string(I.res));
-  sim::State<float>& s = I.state[e];
-  std::fill(s.q.begin(), s.q.end(), 0.0f);
-  std::fill(s.v.begin(), s.v.end(), 0.0f);
-  std::fill(s.impulse.begin(), s.impulse.end(), 0.0f);
-  s.q[0] = float(x), s.q[1] = float(y), s.q[2] = float(z);
-  s.q[3] = float(std::cos(0.5 * yaw)), s.q[6] = float(std::sin(0.5 * yaw));
-  for (int j = 0; j < 12; ++j) s.q[7 + j] = float(q_joint[j]);
-  I.fields[e] = hf;
-  sim::Params<float>& p = I.prm[e];
-  p.mu = I.eprm[e].mu;
-  p.added_base_mass = I.eprm[e].added_base_mass;
-  p.kp = float(I.cfg.kp);
-  p.kd = float(I.cfg.kd);
-  std::fill(I.tau.begin() + size_t(e) * 12, I.tau.begin() + size_t(e + 1) * 12, 0.0);
-  I.mirror(e);
+                                " m, the collision scratch was sized for " + std::to_string(I.res));
+  I.fields.at(e) = hf;
 }
-
-ContactSummary Physics::substep(int t, int e, const double* target) {
-  PhysicsImpl& I = *impl_;
-  const sim::Model& m = *I.m;
-  sim::State<float>& s = I.state[e];
-  sim::StepWorkspace<float>& ws = I.ws[t];
-  float u[12];
-  for (int j = 0; j < 12; ++j) u[j] = float(target[j]);
-  // kinematics for detection, detection, then the remaining stages
-  sim::stage_kinematics(m, I.sp, I.prm[e], s, ws);
-  sim::detect_contacts(m, I.layout, I.sp.contact, I.cws[t], ws.dyn.kin, *I.fields[e], ws.contacts.data());
-  sim::step_given_contacts(m, I.sp, I.prm[e], s, ws, sim::Drive::JointTarget, u);
-  for (int j = 0; j < 12; ++j) I.tau[size_t(e) * 12 + j] = ws.tau[6 + j];
-  I.mirror(e);
-  // contact summary: base force, foot contacts, thigh/shank bodies touched by non-foot slots
-  ContactSummary cs;
-  auto norm = [](const sim::Vec3<float>& f) { return std::sqrt(double(f.x) * f.x + double(f.y) * f.y + double(f.z) * f.z); };
-  for (int f = 0; f < 4; ++f) cs.foot_contact[f] = norm(ws.slot_force[I.foot_slot[f]]) > I.cfg.foot_contact_threshold;
-  bool touched[64] = {};
-  const int nsphere = int(I.layout.sphere_geoms.size());
-  for (int k = 0; k < I.layout.nslot; ++k) {
-    const int b = ws.contacts[k].body;
-    if (b < 0) continue;
-    const double f = norm(ws.slot_force[k]);
-    if (b == 0) cs.base_force = std::max(cs.base_force, f);
-    const bool foot = k < nsphere && (k == I.foot_slot[0] || k == I.foot_slot[1] || k == I.foot_slot[2] || k == I.foot_slot[3]);
-    if (!foot && b < 64 && I.leg_body[b] && f > I.cfg.collision_threshold) touched[b] = true;
-  }
-  for (int b = 0; b < std::min(m.nbody, 64); ++b) cs.collisions += touched[b];
-  return cs;
-}
-
-const double* Physics::q(int e) const { return impl_->qd.data() + size_t(e) * impl_->m->nq; }
-const double* Physics::v(int e) const { return impl_->vd.data() + size_t(e) * impl_->m->nv; }
-const double* Physics::joint_torque(int e) const { return impl_->tau.data() + size_t(e) * 12; }
 const sim::Heightfield* Physics::field(int e) const { return impl_->fields.at(e); }
 
-void Physics::add_base_velocity(int e, double dvx, double dvy) {
-  sim::State<float>& s = impl_->state[e];
-  s.v[0] = float(s.v[0] + dvx);
-  s.v[1] = float(s.v[1] + dvy);
-  impl_->mirror(e);
+void Physics::set_params(int e, float mu, float added_base_mass) {
+  impl_->prm.at(e).mu = mu;
+  impl_->prm.at(e).added_base_mass = added_base_mass;
 }
 
-void Physics::set_base_velocity(int e, const std::array<double, 3>& v) {
+void Physics::reset(int e, const float* q) {
   sim::State<float>& s = impl_->state.at(e);
-  for (int i = 0; i < 3; ++i) s.v[i] = float(v[i]);
-  impl_->mirror(e);
+  std::copy(q, q + s.q.size(), s.q.begin());
+  std::fill(s.v.begin(), s.v.end(), 0.0f);
+  std::fill(s.impulse.begin(), s.impulse.end(), 0.0f);
+  impl_->out[e] = EnvOut{};
 }
 
-void Physics::set_base_position(int e, const std::array<double, 3>& p) {
+void Physics::set_base_velocity(int e, const std::array<float, 3>& lin_world) {
   sim::State<float>& s = impl_->state.at(e);
-  for (int i = 0; i < 3; ++i) s.q[i] = float(p[i]);
-  impl_->mirror(e);
+  for (int i = 0; i < 3; ++i) s.v[i] = lin_world[i];
 }
+
+void Physics::step(const float* targets) {
+  PhysicsImpl& I = *impl_;
+  I.targets = targets;
+  auto fn = [&I](int part, int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.step_env(part, e);
+  };
+  I.pool.run(I.n, fn);
+}
+
+const float* Physics::q(int e) const { return impl_->state[e].q.data(); }
+const float* Physics::v(int e) const { return impl_->state[e].v.data(); }
+const float* Physics::joint_torque(int e) const { return impl_->out[e].tau; }
+float Physics::base_force(int e) const { return impl_->out[e].base_force; }
+int Physics::collisions(int e) const { return impl_->out[e].collisions; }
+int Physics::touchdowns(int e) const { return impl_->out[e].feet.touchdowns; }
+float Physics::touchdown_air(int e) const { return float(impl_->out[e].feet.touchdown_air); }
 
 void Physics::save(std::string& out) const {
   const PhysicsImpl& I = *impl_;
@@ -167,12 +178,12 @@ void Physics::save(std::string& out) const {
     put(s.q.data(), s.q.size() * sizeof(float));
     put(s.v.data(), s.v.size() * sizeof(float));
     put(s.impulse.data(), s.impulse.size() * sizeof(float));
-    put(&I.eprm[e], sizeof(Physics::EnvParams));
-    put(I.tau.data() + size_t(e) * 12, 12 * sizeof(double));
+    put(&I.prm[e], sizeof(sim::Params<float>));
+    put(&I.out[e], sizeof(EnvOut));
   }
 }
 
-void Physics::load(const std::string& blob, size_t& at, const std::vector<const sim::Heightfield*>& fields) {
+void Physics::load(const std::string& blob, size_t& at) {
   PhysicsImpl& I = *impl_;
   auto get = [&](void* p, size_t bytes) {
     if (at + bytes > blob.size()) throw std::runtime_error("locomotion state: truncated physics section");
@@ -184,18 +195,12 @@ void Physics::load(const std::string& blob, size_t& at, const std::vector<const 
     get(s.q.data(), s.q.size() * sizeof(float));
     get(s.v.data(), s.v.size() * sizeof(float));
     get(s.impulse.data(), s.impulse.size() * sizeof(float));
-    get(&I.eprm[e], sizeof(Physics::EnvParams));
-    get(I.tau.data() + size_t(e) * 12, 12 * sizeof(double));
+    get(&I.prm[e], sizeof(sim::Params<float>));
+    get(&I.out[e], sizeof(EnvOut));
     for (size_t i = 0; i < s.q.size(); ++i)
       if (!std::isfinite(s.q[i])) throw std::runtime_error("locomotion state: env " + std::to_string(e) + " has a non-finite q");
-    if (fields[e]->res() != I.res) throw std::runtime_error("locomotion state: a field of another resolution");
-    I.fields[e] = fields[e];
-    sim::Params<float>& p = I.prm[e];
-    p.mu = I.eprm[e].mu;
-    p.added_base_mass = I.eprm[e].added_base_mass;
-    p.kp = float(I.cfg.kp);
-    p.kd = float(I.cfg.kd);
-    I.mirror(e);
+    for (size_t i = 0; i < s.v.size(); ++i)
+      if (!std::isfinite(s.v[i])) throw std::runtime_error("locomotion state: env " + std::to_string(e) + " has a non-finite v");
   }
 }
 

@@ -1,14 +1,15 @@
 // The physics behind the locomotion task: N envs of ANYmal D stepped by Herd's simulator.
 //
-// This is the one place that knows how envs are stepped. Today it loops the scalar float path per
-// env (stage_kinematics -> detect_contacts -> step_given_contacts, sim/step.h); the batched SIMD
-// engine (sim/engine.h) replaces the body of substep() and the storage here, nothing else.
-// Per-thread scratch (StepWorkspace, CollisionWorkspace) is sized once; per-env State and Params.
+// This is the one place that knows how envs are stepped. One step() call advances every env by one
+// policy step (decimation physics steps through the DC motor, threads inside) and gathers what the
+// task reads per env: base and joint state, joint torques, the largest base contact force, the
+// thigh/shank bodies in contact, and the feet's touchdowns with the air time they ended. The API is
+// the subset of sim::Engine (sim/engine.h) the task needs, so the batched engine can sit behind it.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "rl/locomotion.h"
 #include "sim/heightfield.h"
@@ -16,46 +17,46 @@
 
 namespace rl {
 
-// what the task needs from one physics step's contacts
-struct ContactSummary {
-  double base_force = 0.0;              // N: largest contact force on the base body
-  std::array<bool, 4> foot_contact{};   // LF, RF, LH, RH: foot force above the threshold
-  int collisions = 0;                   // thigh/shank bodies with a non-foot contact force above the threshold
-};
-
 struct PhysicsImpl;
 
 class Physics {
  public:
-  Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads);
+  // every field handed to set_field must have resolution field_res
+  Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads, double field_res);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;
 
-  struct EnvParams {
-    float mu = 1.0f;
-    float added_base_mass = 0.0f;
-  };
-  EnvParams& params(int e);
-  // sizes the collision scratch for fields of this resolution (every field must have it)
-  void prepare(double field_res);
+  int num_envs() const;
+  int nq() const;
+  int nv() const;
 
-  // base at (x, y, z) with yaw, joints at q_joint, zero velocity, no warm start; env e on field hf
-  void reset(int e, double x, double y, double z, double yaw, const double* q_joint, const sim::Heightfield* hf);
-  // one physics step of env e on thread t (t < num_threads) towards the joint targets
-  ContactSummary substep(int t, int e, const double* target);
-
-  const double* q(int e) const;             // nq (double copy of the float state)
-  const double* v(int e) const;             // nv
-  const double* joint_torque(int e) const;  // 12: the last step's motor torques
+  // ---- per-env set-up (between steps) ----
+  void set_field(int e, const sim::Heightfield* hf);
   const sim::Heightfield* field(int e) const;
-  void add_base_velocity(int e, double dvx, double dvy);
-  void set_base_velocity(int e, const std::array<double, 3>& v);
-  void set_base_position(int e, const std::array<double, 3>& p);
+  // friction and added base mass (domain randomization); the motor gains come from the config
+  void set_params(int e, float mu, float added_base_mass);
+  // q (nq) at zero velocity; clears the warm start, the feet's air time and the outputs of env e
+  void reset(int e, const float* q);
+  // overwrite the base's world linear velocity, keeping everything else (pushes)
+  void set_base_velocity(int e, const std::array<float, 3>& lin_world);
 
-  // appends every env's State and params; load reads them back from blob at `at` (advances it)
+  // ---- one policy step of every env: targets num_envs x 12 (row e = env e) ----
+  void step(const float* targets);
+
+  // ---- outputs of the last step (or of the last reset of that env) ----
+  const float* q(int e) const;             // nq
+  const float* v(int e) const;             // nv: base linear (world), base angular (base frame), joints
+  const float* joint_torque(int e) const;  // 12: motor torques of the last physics step
+  float base_force(int e) const;           // N: largest non-foot contact force on the base, over the substeps
+  int collisions(int e) const;             // thigh/shank bodies with a contact force above the threshold
+  int touchdowns(int e) const;             // feet that touched down during the step
+  float touchdown_air(int e) const;        // s: the summed air time those touchdowns ended
+
+  // appends every env's physics state; load reads it back at `at` (advances it), throwing
+  // std::runtime_error on a truncated blob or a non-finite value
   void save(std::string& out) const;
-  void load(const std::string& blob, size_t& at, const std::vector<const sim::Heightfield*>& fields);
+  void load(const std::string& blob, size_t& at);
 
  private:
   std::unique_ptr<PhysicsImpl> impl_;

@@ -13,12 +13,18 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
-  rewards:  # the paper's weights (SPEC §4), each term times the policy dt 0.02
+  # the paper's weights (SPEC §4), each term times the policy dt 0.02, except the joint acceleration:
+  # the paper's "joint motion" 0.001 (|qddot|^2 + |qdot|^2) keeps 0.001 on |qdot|^2 but takes
+  # legged_gym / IsaacLab's 2.5e-7 on |qddot|^2 (rad/s^2). At 0.001 the acceleration term alone was
+  # -25 per second of episode against +0.01 of tracking at iteration 1 (4096 envs) and the policy never
+  # learnt to stand; see rl/locomotion.h (RewardWeights).
+  rewards:
     track_lin_vel_xy_exp: 1.0
     track_ang_vel_z_exp: 0.5
     lin_vel_z_l2: 4.0
     ang_vel_xy_l2: 0.05
-    joint_motion_l2: 0.001
+    dof_acc_l2: 2.5e-7
+    dof_vel_l2: 0.001
     dof_torques_l2: 0.00002
     action_rate_l2: 0.25
     undesired_contacts: 0.001

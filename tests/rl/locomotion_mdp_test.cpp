@@ -125,7 +125,8 @@ TEST(LocomotionMdp, PenaltyTerms) {
   rl::reward_terms(c, in, dt, r);
   EXPECT_DOUBLE_EQ(r[rl::kLinVelZ], -4.0 * 0.25 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kAngVelXy], -0.05 * (0.09 + 0.16) * dt);
-  EXPECT_DOUBLE_EQ(r[rl::kJointMotion], -0.001 * (100.0 + 4.0) * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kJointAcc], -2.5e-7 * 100.0 * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kJointVel], -0.001 * 4.0 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kJointTorque], -0.00002 * 2500.0 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kActionRate], -0.25 * (0.25 + 1.0) * dt);
   EXPECT_DOUBLE_EQ(r[rl::kCollisions], -0.001 * 3 * dt);
@@ -152,20 +153,25 @@ TEST(LocomotionMdp, AirTimeRewardOnTouchdownOnlyWhenMoving) {
 TEST(LocomotionMdp, FeetAirTimeCountsTheSwingAtTouchdown) {
   rl::FeetAirTime ft;
   ft.contact = {true, true, true, true};
-  const double dt = 0.005, target = 0.5;
+  const double dt = 0.005;
   // foot 0 lifts for 160 steps (0.8 s), the others stay down
-  double total = 0;
-  for (int k = 0; k < 160; ++k) total += ft.update({false, true, true, true}, dt, target);
-  EXPECT_EQ(total, 0.0);
+  for (int k = 0; k < 160; ++k) ft.update({false, true, true, true}, dt);
+  EXPECT_EQ(ft.touchdowns, 0);
+  EXPECT_EQ(ft.touchdown_air, 0.0);
   EXPECT_NEAR(ft.air[0], 0.8, 1e-12);
-  // touchdown: (t_air - target) once, counting the touchdown step's dt as air
-  const double r = ft.update({true, true, true, true}, dt, target);
-  EXPECT_NEAR(r, 0.8 + dt - 0.5, 1e-12);
+  // touchdown: its air time once, counting the touchdown step's dt as air
+  ft.update({true, true, true, true}, dt);
+  EXPECT_EQ(ft.touchdowns, 1);
+  EXPECT_NEAR(ft.touchdown_air, 0.8 + dt, 1e-12);
   EXPECT_EQ(ft.air[0], 0.0);
-  EXPECT_EQ(ft.update({true, true, true, true}, dt, target), 0.0);
-  // a short swing is penalized
-  ft.update({true, false, true, true}, dt, target);
-  EXPECT_NEAR(ft.update({true, true, true, true}, dt, target), 2 * dt - 0.5, 1e-12);
+  ft.clear_touchdowns();
+  ft.update({true, true, true, true}, dt);
+  EXPECT_EQ(ft.touchdowns, 0);
+  // two short swings accumulate until cleared
+  ft.update({true, false, false, true}, dt);
+  ft.update({true, true, true, true}, dt);
+  EXPECT_EQ(ft.touchdowns, 2);
+  EXPECT_NEAR(ft.touchdown_air, 4 * dt, 1e-12);
 }
 
 TEST(LocomotionMdp, RotateToBase) {

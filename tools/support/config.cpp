@@ -64,7 +64,8 @@ void visit(V& v, rl::LocomotionConfig& c) {
     v.field(rl::reward_term_name(rl::kTrackAngVelZ), w.track_ang_vel_z);
     v.field(rl::reward_term_name(rl::kLinVelZ), w.lin_vel_z);
     v.field(rl::reward_term_name(rl::kAngVelXy), w.ang_vel_xy);
-    v.field(rl::reward_term_name(rl::kJointMotion), w.joint_motion);
+    v.field(rl::reward_term_name(rl::kJointAcc), w.joint_acc);
+    v.field(rl::reward_term_name(rl::kJointVel), w.joint_vel);
     v.field(rl::reward_term_name(rl::kJointTorque), w.joint_torque);
     v.field(rl::reward_term_name(rl::kActionRate), w.action_rate);
     v.field(rl::reward_term_name(rl::kCollisions), w.collisions);
