@@ -41,7 +41,10 @@ struct RewardWeights {
   double joint_acc = 2.5e-7;         // -|qddot|^2 (IsaacLab's dof_acc_l2)
   double joint_vel = 0.001;          // -|qdot|^2 (the paper's weight)
   double joint_torque = 0.00002;     // -|tau|^2
-  double action_rate = 0.25;         // -|a_t - a_{t-1}|^2
+  // the paper's 0.25 on |a_t - a_{t-1}|^2 is 25 x legged_gym / IsaacLab's action_rate_l2 (0.01): with
+  // the initial std 1.0 it was -0.6 to -1.1 per second of episode against +0.005 to +0.06 of tracking
+  // over iterations 5-10 (1024 envs) and the summed reward fell with every step lived; 0.01 here.
+  double action_rate = 0.01;         // -|a_t - a_{t-1}|^2 (IsaacLab's action_rate_l2)
   double collisions = 0.001;         // -(thigh and shank bodies in contact)
   double feet_air_time = 2.0;        // sum over touchdowns of (t_air - air_time_target)
 };
@@ -82,6 +85,9 @@ struct LocomotionConfig {
   double air_time_target = 0.5;         // s, the air-time reward's offset
   double air_time_min_command = 0.1;    // m/s: the air-time reward is 0 below this |v*_xy| (IsaacLab)
   bool random_yaw = true;             // spawn yaw uniform in [-pi, pi)
+  // the stepper behind rl::Physics: "engine" (sim::Engine, SIMD lanes, one lane = one env) or
+  // "scalar" (sim::step<float> per env, the reference the engine equals bit for bit)
+  std::string physics = "engine";
   RewardWeights rewards;
   ObsNoise noise;
   Randomization randomization;

@@ -39,6 +39,8 @@ void validate(const LocomotionConfig& c) {
   require(std::isfinite(c.foot_contact_threshold) && c.foot_contact_threshold >= 0, "foot_contact_threshold",
           c.foot_contact_threshold, "must be >= 0");
   require(std::isfinite(c.air_time_target), "air_time_target", c.air_time_target, "must be finite");
+  if (c.physics != "engine" && c.physics != "scalar")
+    throw std::invalid_argument("env.physics = '" + c.physics + "': must be 'engine' or 'scalar'");
   const RewardWeights& w = c.rewards;
   for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_acc, w.joint_vel, w.joint_torque,
                    w.action_rate, w.collisions, w.feet_air_time})

@@ -1,5 +1,7 @@
-// rl::Physics on the scalar float path (sim/step.h's stages per env), envs split over a
-// sim::ThreadPool by its fixed partition: per-part scratch, per-env State, Params and outputs.
+// rl::Physics on one of two steppers (LocomotionConfig::physics):
+//   engine  sim::Engine: SIMD blocks of envs (one lane = one env), decimation and threads inside;
+//   scalar  sim::step<float>'s stages per env over a sim::ThreadPool by its fixed partition, per-part
+//           scratch, per-env State, Params and outputs: the reference the engine equals bit for bit.
 #include "rl/locomotion_physics.h"
 
 #include <cmath>
@@ -9,6 +11,7 @@
 
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
+#include "sim/engine.h"
 #include "sim/state.h"
 #include "sim/step.h"
 #include "sim/thread_pool.h"
@@ -48,11 +51,35 @@ struct PhysicsImpl {
   std::vector<uint8_t> leg_body;              // per body: 1 for thighs and shanks
   std::vector<uint8_t> touched;               // per part x nbody: scratch of collisions()
   const float* targets = nullptr;
+  std::unique_ptr<sim::Engine> eng;           // the engine stepper (null: the scalar one)
+
+  static bool use_engine(const LocomotionConfig& c) { return c.physics == "engine"; }
 
   PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, int threads, double field_res)
-      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res), pool(std::max(1, threads)) {
+      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res),
+        pool(use_engine(c) ? 1 : std::max(1, threads)) {
     sp.dt = c.physics_dt;
     sim::check_sim_params(sp);
+    leg_body.assign(model.nbody, 0);
+    for (int b = 0; b < model.nbody; ++b) {
+      const std::string& name = model.body_name[b];
+      leg_body[b] = name.find("THIGH") != std::string::npos || name.find("SHANK") != std::string::npos;
+    }
+    if (use_engine(c)) {
+      sim::EngineConfig ec;
+      ec.sim = sp;
+      ec.decimation = c.decimation;
+      ec.threads = std::max(1, threads);
+      ec.foot_contact_threshold = c.foot_contact_threshold;
+      eng = std::make_unique<sim::Engine>(model, ec, num_envs, field_res);
+      if (eng->num_feet() != 4)
+        throw std::invalid_argument("rl::Physics: the engine has " + std::to_string(eng->num_feet()) + " feet, not 4");
+      fields.assign(n, nullptr);
+      sim::Params<float> p;
+      p.kp = float(c.kp), p.kd = float(c.kd);
+      for (int e = 0; e < n; ++e) eng->set_params(e, p);
+      return;
+    }
     state.reserve(n);
     for (int e = 0; e < n; ++e) state.emplace_back(model, layout);
     prm.resize(n);
@@ -72,11 +99,6 @@ struct PhysicsImpl {
         if (layout.sphere_geoms[k] == feet[f]) foot_slot[f] = int(k);
       if (foot_slot[f] < 0) throw std::invalid_argument("rl::Physics: foot geom " + model.geom_name[feet[f]] + " has no sphere slot");
       is_foot_slot[foot_slot[f]] = 1;
-    }
-    leg_body.assign(model.nbody, 0);
-    for (int b = 0; b < model.nbody; ++b) {
-      const std::string& name = model.body_name[b];
-      leg_body[b] = name.find("THIGH") != std::string::npos || name.find("SHANK") != std::string::npos;
     }
     touched.assign(size_t(pool.size()) * model.nbody, 0);
   }
@@ -132,15 +154,27 @@ void Physics::set_field(int e, const sim::Heightfield* hf) {
     throw std::invalid_argument("rl::Physics: a field of resolution " + std::to_string(hf->res()) +
                                 " m, the collision scratch was sized for " + std::to_string(I.res));
   I.fields.at(e) = hf;
+  if (I.eng) I.eng->set_field(e, hf);
 }
 const sim::Heightfield* Physics::field(int e) const { return impl_->fields.at(e); }
 
 void Physics::set_params(int e, float mu, float added_base_mass) {
+  if (impl_->eng) {
+    sim::Params<float> p = impl_->eng->params(e);
+    p.mu = mu, p.added_base_mass = added_base_mass;
+    impl_->eng->set_params(e, p);
+    return;
+  }
   impl_->prm.at(e).mu = mu;
   impl_->prm.at(e).added_base_mass = added_base_mass;
 }
 
 void Physics::reset(int e, const float* q) {
+  if (impl_->eng) {
+    float v[6 + 12] = {};
+    impl_->eng->reset(e, q, v);
+    return;
+  }
   sim::State<float>& s = impl_->state.at(e);
   std::copy(q, q + s.q.size(), s.q.begin());
   std::fill(s.v.begin(), s.v.end(), 0.0f);
@@ -149,12 +183,21 @@ void Physics::reset(int e, const float* q) {
 }
 
 void Physics::set_base_velocity(int e, const std::array<float, 3>& lin_world) {
+  if (impl_->eng) {
+    const float* v = impl_->eng->v(e);
+    impl_->eng->set_base_velocity(e, lin_world, {v[3], v[4], v[5]});
+    return;
+  }
   sim::State<float>& s = impl_->state.at(e);
   for (int i = 0; i < 3; ++i) s.v[i] = lin_world[i];
 }
 
 void Physics::step(const float* targets) {
   PhysicsImpl& I = *impl_;
+  if (I.eng) {
+    I.eng->step(targets);
+    return;
+  }
   I.targets = targets;
   auto fn = [&I](int part, int lo, int hi) {
     for (int e = lo; e < hi; ++e) I.step_env(part, e);
@@ -162,16 +205,39 @@ void Physics::step(const float* targets) {
   I.pool.run(I.n, fn);
 }
 
-const float* Physics::q(int e) const { return impl_->state[e].q.data(); }
-const float* Physics::v(int e) const { return impl_->state[e].v.data(); }
-const float* Physics::joint_torque(int e) const { return impl_->out[e].tau; }
-float Physics::base_force(int e) const { return impl_->out[e].base_force; }
-int Physics::collisions(int e) const { return impl_->out[e].collisions; }
-int Physics::touchdowns(int e) const { return impl_->out[e].feet.touchdowns; }
-float Physics::touchdown_air(int e) const { return float(impl_->out[e].feet.touchdown_air); }
+const float* Physics::q(int e) const { return impl_->eng ? impl_->eng->q(e) : impl_->state[e].q.data(); }
+const float* Physics::v(int e) const { return impl_->eng ? impl_->eng->v(e) : impl_->state[e].v.data(); }
+const float* Physics::joint_torque(int e) const { return impl_->eng ? impl_->eng->joint_torque(e) : impl_->out[e].tau; }
+float Physics::base_force(int e) const { return impl_->eng ? impl_->eng->body_force_max(e)[0] : impl_->out[e].base_force; }
+
+int Physics::collisions(int e) const {
+  const PhysicsImpl& I = *impl_;
+  if (!I.eng) return I.out[e].collisions;
+  // thigh/shank bodies whose largest non-foot contact force over the substeps exceeds the threshold
+  const float* f = I.eng->body_force_max(e);
+  int count = 0;
+  for (int b = 0; b < I.m->nbody; ++b) count += I.leg_body[b] && f[b] > I.cfg.collision_threshold;
+  return count;
+}
+
+int Physics::touchdowns(int e) const {
+  if (!impl_->eng) return impl_->out[e].feet.touchdowns;
+  const uint8_t* t = impl_->eng->foot_touchdowns(e);
+  return t[0] + t[1] + t[2] + t[3];
+}
+
+float Physics::touchdown_air(int e) const {
+  if (!impl_->eng) return float(impl_->out[e].feet.touchdown_air);
+  const float* a = impl_->eng->foot_touchdown_air(e);
+  return a[0] + a[1] + a[2] + a[3];
+}
 
 void Physics::save(std::string& out) const {
   const PhysicsImpl& I = *impl_;
+  if (I.eng) {
+    I.eng->save(out);
+    return;
+  }
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
   for (int e = 0; e < I.n; ++e) {
     const sim::State<float>& s = I.state[e];
@@ -185,6 +251,10 @@ void Physics::save(std::string& out) const {
 
 void Physics::load(const std::string& blob, size_t& at) {
   PhysicsImpl& I = *impl_;
+  if (I.eng) {
+    I.eng->load(blob, at);
+    return;
+  }
   auto get = [&](void* p, size_t bytes) {
     if (at + bytes > blob.size()) throw std::runtime_error("locomotion state: truncated physics section");
     std::memcpy(p, blob.data() + at, bytes);

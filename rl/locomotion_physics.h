@@ -4,7 +4,8 @@
 // policy step (decimation physics steps through the DC motor, threads inside) and gathers what the
 // task reads per env: base and joint state, joint torques, the largest base contact force, the
 // thigh/shank bodies in contact, and the feet's touchdowns with the air time they ended. The API is
-// the subset of sim::Engine (sim/engine.h) the task needs, so the batched engine can sit behind it.
+// the subset of sim::Engine (sim/engine.h) the task needs. LocomotionConfig::physics picks the
+// stepper: the engine (SIMD lanes, the default) or the scalar float path per env (its reference).
 #pragma once
 #include <array>
 #include <cstdint>

@@ -13,11 +13,13 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
-  # the paper's weights (SPEC §4), each term times the policy dt 0.02, except the joint acceleration:
-  # the paper's "joint motion" 0.001 (|qddot|^2 + |qdot|^2) keeps 0.001 on |qdot|^2 but takes
-  # legged_gym / IsaacLab's 2.5e-7 on |qddot|^2 (rad/s^2). At 0.001 the acceleration term alone was
-  # -25 per second of episode against +0.01 of tracking at iteration 1 (4096 envs) and the policy never
-  # learnt to stand; see rl/locomotion.h (RewardWeights).
+  # the paper's weights (SPEC §4; its table is Rudin et al. 2022's, legged_gym), each term times the
+  # policy dt 0.02, except two whose units make them dominate: the paper's "joint motion" 0.001
+  # (|qddot|^2 + |qdot|^2) keeps 0.001 on |qdot|^2 but takes legged_gym / IsaacLab's 2.5e-7 on
+  # |qddot|^2 (rad/s^2): at 0.001 it alone was -25 per second of episode against +0.01 of tracking
+  # (iteration 1, 4096 envs) and episodes got shorter; the action rate takes their 0.01 instead of
+  # 0.25 (at 0.25: -0.6 to -1.1 per second against +0.005 to +0.06 of tracking, iterations 5-10,
+  # 1024 envs). See rl/locomotion.h (RewardWeights).
   rewards:
     track_lin_vel_xy_exp: 1.0
     track_ang_vel_z_exp: 0.5
@@ -26,7 +28,7 @@ env:
     dof_acc_l2: 2.5e-7
     dof_vel_l2: 0.001
     dof_torques_l2: 0.00002
-    action_rate_l2: 0.25
+    action_rate_l2: 0.01
     undesired_contacts: 0.001
     feet_air_time: 2.0
 

@@ -137,8 +137,40 @@ TEST(Locomotion, ResultsDoNotDependOnThreads) {
   for (int e = 0; e < 8; ++e) ASSERT_EQ(one.rewards()[e], two.rewards()[e]);
 }
 
+TEST(Locomotion, EngineEqualsTheScalarPath) {
+  rl::LocomotionConfig c;  // noise, pushes, randomization on
+  c.episode_length_s = 0.2;  // resets within the test
+  rl::LocomotionConfig s = c;
+  s.physics = "scalar";
+  Tasks src({task(0.0, 2.0)});
+  rl::Locomotion eng(c, world().model, world().terrain, 11, 4, src, 2);  // 11: a padded last block
+  rl::Locomotion ref(s, world().model, world().terrain, 11, 4, src, 1);
+  eng.reset();
+  ref.reset();
+  for (int k = 0; k < 15; ++k) {
+    const std::vector<float> a = actions(11, k);
+    eng.step(a.data());
+    ref.step(a.data());
+    for (int i = 0; i < 11 * eng.num_obs(); ++i) ASSERT_EQ(eng.observations()[i], ref.observations()[i]) << k << " " << i;
+    for (int e = 0; e < 11; ++e) {
+      ASSERT_EQ(eng.rewards()[e], ref.rewards()[e]) << k << " " << e;
+      ASSERT_EQ(eng.dones()[e], ref.dones()[e]) << k << " " << e;
+    }
+  }
+}
+
+void saved_state_continues_exactly(const char* physics);
+
 TEST(Locomotion, SavedStateContinuesExactly) {
+  for (const char* physics : {"engine", "scalar"}) {
+    SCOPED_TRACE(physics);
+    saved_state_continues_exactly(physics);
+  }
+}
+
+void saved_state_continues_exactly(const char* physics) {
   rl::LocomotionConfig c;
+  c.physics = physics;
   c.episode_length_s = 0.2;  // resets happen within the test
   Tasks src({task(0.0, 2.0)});
   rl::Locomotion a(c, world().model, world().terrain, 4, 9, src);

@@ -58,6 +58,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("air_time_target", c.air_time_target);
   v.field("air_time_min_command", c.air_time_min_command);
   v.field("random_yaw", c.random_yaw);
+  v.field("physics", c.physics);
   v.section("rewards", [&] {
     rl::RewardWeights& w = c.rewards;
     v.field(rl::reward_term_name(rl::kTrackLinVelXy), w.track_lin_vel_xy);
