@@ -146,16 +146,17 @@ struct RewardInput {
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out);
 
-// foot air time (IsaacLab's ContactSensor track_air_time) per physics step: a foot in contact ends
-// its air phase; touchdowns and the air time they ended accumulate until the caller clears them
-// (once per policy step). The air-time reward is touchdown_air - touchdowns * air_time_target.
+// foot air time (IsaacLab's ContactSensor track_air_time) per physics step, in float as the engine
+// keeps it: a foot in contact ends its air phase; touchdowns and the air time they ended accumulate
+// per foot until the caller clears them (once per policy step). The air-time reward is
+// touchdown_air - touchdowns * air_time_target, summed over the feet.
 struct FeetAirTime {
-  std::array<double, 4> air{};       // s in the air so far (0 while in contact)
-  std::array<bool, 4> contact{};     // contact at the last update
-  int touchdowns = 0;                // since the last clear
-  double touchdown_air = 0.0;        // s: summed air time of those touchdowns (the touchdown step counts as air)
-  void update(const std::array<bool, 4>& in_contact, double dt);
-  void clear_touchdowns() { touchdowns = 0, touchdown_air = 0.0; }
+  std::array<float, 4> air{};            // s in the air so far (0 while in contact)
+  std::array<bool, 4> contact{};         // contact at the last update
+  std::array<int, 4> touchdowns{};       // since the last clear
+  std::array<float, 4> touchdown_air{};  // s: summed air time of those touchdowns (the touchdown step counts as air)
+  void update(const std::array<bool, 4>& in_contact, float dt);
+  void clear_touchdowns() { touchdowns = {}, touchdown_air = {}; }
 };
 
 // world <- base rotation of a quaternion (w, x, y, z) applied transposed: R^T x

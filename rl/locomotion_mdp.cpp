@@ -110,11 +110,11 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   for (double& x : out) x *= dt;
 }
 
-void FeetAirTime::update(const std::array<bool, 4>& in_contact, double dt) {
+void FeetAirTime::update(const std::array<bool, 4>& in_contact, float dt) {
   for (int f = 0; f < 4; ++f) {
     // a touchdown ends the air phase
-    if (in_contact[f] && !contact[f]) touchdowns += 1, touchdown_air += air[f] + dt;
-    air[f] = in_contact[f] ? 0.0 : air[f] + dt;
+    if (in_contact[f] && !contact[f]) touchdowns[f] += 1, touchdown_air[f] += air[f] + dt;
+    air[f] = in_contact[f] ? 0.0f : air[f] + dt;
     contact[f] = in_contact[f];
   }
 }

@@ -129,7 +129,7 @@ struct PhysicsImpl {
       // IsaacLab's ContactSensor air time at physics rate: a touchdown ends the air phase
       std::array<bool, 4> in_contact;
       for (int f = 0; f < 4; ++f) in_contact[f] = norm(w.slot_force[foot_slot[f]]) > cfg.foot_contact_threshold;
-      o.feet.update(in_contact, cfg.physics_dt);
+      o.feet.update(in_contact, float(cfg.physics_dt));
     }
     for (int j = 0; j < 12; ++j) o.tau[j] = w.tau[6 + j];
     o.collisions = 0;
@@ -221,14 +221,16 @@ int Physics::collisions(int e) const {
 }
 
 int Physics::touchdowns(int e) const {
-  if (!impl_->eng) return impl_->out[e].feet.touchdowns;
+  if (!impl_->eng) {
+    const auto& t = impl_->out[e].feet.touchdowns;
+    return t[0] + t[1] + t[2] + t[3];
+  }
   const uint8_t* t = impl_->eng->foot_touchdowns(e);
   return t[0] + t[1] + t[2] + t[3];
 }
 
 float Physics::touchdown_air(int e) const {
-  if (!impl_->eng) return float(impl_->out[e].feet.touchdown_air);
-  const float* a = impl_->eng->foot_touchdown_air(e);
+  const float* a = impl_->eng ? impl_->eng->foot_touchdown_air(e) : impl_->out[e].feet.touchdown_air.data();
   return a[0] + a[1] + a[2] + a[3];
 }
 

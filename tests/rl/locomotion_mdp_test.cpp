@@ -153,25 +153,26 @@ TEST(LocomotionMdp, AirTimeRewardOnTouchdownOnlyWhenMoving) {
 TEST(LocomotionMdp, FeetAirTimeCountsTheSwingAtTouchdown) {
   rl::FeetAirTime ft;
   ft.contact = {true, true, true, true};
-  const double dt = 0.005;
+  const float dt = 0.005f;
   // foot 0 lifts for 160 steps (0.8 s), the others stay down
   for (int k = 0; k < 160; ++k) ft.update({false, true, true, true}, dt);
-  EXPECT_EQ(ft.touchdowns, 0);
-  EXPECT_EQ(ft.touchdown_air, 0.0);
-  EXPECT_NEAR(ft.air[0], 0.8, 1e-12);
+  EXPECT_EQ(ft.touchdowns[0], 0);
+  EXPECT_EQ(ft.touchdown_air[0], 0.0f);
+  EXPECT_NEAR(ft.air[0], 0.8, 1e-4);
   // touchdown: its air time once, counting the touchdown step's dt as air
   ft.update({true, true, true, true}, dt);
-  EXPECT_EQ(ft.touchdowns, 1);
-  EXPECT_NEAR(ft.touchdown_air, 0.8 + dt, 1e-12);
-  EXPECT_EQ(ft.air[0], 0.0);
+  EXPECT_EQ(ft.touchdowns[0], 1);
+  EXPECT_NEAR(ft.touchdown_air[0], 0.8 + dt, 1e-4);
+  EXPECT_EQ(ft.air[0], 0.0f);
   ft.clear_touchdowns();
   ft.update({true, true, true, true}, dt);
-  EXPECT_EQ(ft.touchdowns, 0);
-  // two short swings accumulate until cleared
+  EXPECT_EQ(ft.touchdowns[0], 0);
+  // short swings of two feet, each counted on its own foot until cleared
   ft.update({true, false, false, true}, dt);
   ft.update({true, true, true, true}, dt);
-  EXPECT_EQ(ft.touchdowns, 2);
-  EXPECT_NEAR(ft.touchdown_air, 4 * dt, 1e-12);
+  EXPECT_EQ(ft.touchdowns[1] + ft.touchdowns[2], 2);
+  EXPECT_NEAR(ft.touchdown_air[1], 2 * dt, 1e-7);
+  EXPECT_NEAR(ft.touchdown_air[2], 2 * dt, 1e-7);
 }
 
 TEST(LocomotionMdp, RotateToBase) {
