@@ -59,13 +59,15 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("air_time_target", c.air_time_target);
   v.field("air_time_min_command", c.air_time_min_command);
   v.field("random_yaw", c.random_yaw);
+  v.field("physics", c.physics);
   v.section("rewards", [&] {
     rl::RewardWeights& w = c.rewards;
     v.field(rl::reward_term_name(rl::kTrackLinVelXy), w.track_lin_vel_xy);
     v.field(rl::reward_term_name(rl::kTrackAngVelZ), w.track_ang_vel_z);
     v.field(rl::reward_term_name(rl::kLinVelZ), w.lin_vel_z);
     v.field(rl::reward_term_name(rl::kAngVelXy), w.ang_vel_xy);
-    v.field(rl::reward_term_name(rl::kJointMotion), w.joint_motion);
+    v.field(rl::reward_term_name(rl::kJointAcc), w.joint_acc);
+    v.field(rl::reward_term_name(rl::kJointVel), w.joint_vel);
     v.field(rl::reward_term_name(rl::kJointTorque), w.joint_torque);
     v.field(rl::reward_term_name(rl::kActionRate), w.action_rate);
     v.field(rl::reward_term_name(rl::kCollisions), w.collisions);
