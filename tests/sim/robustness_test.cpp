@@ -156,9 +156,9 @@ TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Roug
 
 // DISABLED: the "no foot deeper than 2 cm" still fails on these four. Measured with the
 // velocity-aware speculative margin of the feet (ContactParams::speculative_time 0.01 s,
-// max_margin 0.05 m): at 1e5 env-steps (16:00 UTC) deepest foot 2.09 cm stairs_up, 2.19
-// stairs_down, 2.14 slope_down (flat 1.75, slope_up 1.75); at the default 4e4 (16:18 UTC) 2.19
-// stairs_up, 3.32 stairs_down, 2.86 rough. Why (16:20 UTC, the step loop instrumented per foot):
+// max_margin 0.05 m): at 1e5 env-steps (16:58 UTC, HERD_ROBUSTNESS_FULL=1) deepest foot 2.09 cm
+// stairs_up, 2.19 stairs_down, 2.14 slope_down, 3.67 rough (flat 1.75, slope_up 1.75); at the
+// default 4e4 (16:18 UTC) 2.19 stairs_up, 3.32 stairs_down, 2.86 rough. Why (16:20 UTC, the step loop instrumented per foot):
 // the margin removed the tunnelling (deep events whose contact was inactive the step before: 3-6
 // per 4e4 env-steps without it, 0 with it), and 100 PGS sweeps instead of 30 do not help. Every
 // deep event is a contact that was already active (0.1-1.5 cm) and deepens by 1-2.5 cm in one step
