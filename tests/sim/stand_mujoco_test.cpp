@@ -188,9 +188,10 @@ TEST(StandMujoco, FlatKp300) {
 
 // Rough ground, levels 1 and 3, three drop spots each. Against MuJoCo's defaults Herd stands higher
 // by up to 6.9 cm (14:38 UTC; 16:00 UTC: level 1 (0, 0) Herd 0.527 m, MuJoCo 0.492; level 3
-// (1.3, -0.7) 0.518 vs 0.449). Why (measured 16:00 UTC, tests/sim figures in the report): not chaos
-// (both engines move less than 1.5 cm under 2-5 mm shifts of the drop point) and not the geometry
-// or the solver (Herd with 100 PGS sweeps gives the same heights to 0.1 mm): MuJoCo's default
+// (1.3, -0.7) 0.518 vs 0.449). Why (measured 15:50 UTC): not chaos (under 2-5 mm shifts of the
+// drop point Herd moves at most 1.4 cm and MuJoCo's defaults at most 2.5 cm, less than the
+// 3.5-6.9 cm gaps) and not the solve (Herd with 100 PGS sweeps instead of 30 gives the same heights
+// to 0.1 mm): MuJoCo's default
 // pyramidal soft friction lets the feet slip outward while they take the landing's load, more on
 // rough ground's slanted facets; with MuJoCo's elliptic cone and its noslip pass (Coulomb friction
 // that holds, Herd's model) MuJoCo stands within 0.1-1.1 cm of Herd at five of the six drops. The
