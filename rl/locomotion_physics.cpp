@@ -46,7 +46,7 @@ struct PhysicsImpl {
   std::vector<EnvOut> out;
   std::vector<sim::StepWorkspace<float>> ws;  // per pool part
   std::vector<sim::CollisionWorkspace> cws;   // per pool part
-  std::array<int, 4> foot_slot{};             // sphere slot of LF, RF, LH, RH
+  std::array<int, 4> foot_slot{};             // first sphere slot of LF, RF, LH, RH
   std::vector<uint8_t> is_foot_slot;          // per slot
   std::vector<uint8_t> leg_body;              // per body: 1 for thighs and shanks
   std::vector<uint8_t> touched;               // per part x nbody: scratch of collisions()
@@ -96,9 +96,9 @@ struct PhysicsImpl {
     for (int f = 0; f < 4; ++f) {
       foot_slot[f] = -1;
       for (size_t k = 0; k < layout.sphere_geoms.size(); ++k)
-        if (layout.sphere_geoms[k] == feet[f]) foot_slot[f] = int(k);
+        if (layout.sphere_geoms[k] == feet[f]) foot_slot[f] = layout.sphere_slot(int(k));
       if (foot_slot[f] < 0) throw std::invalid_argument("rl::Physics: foot geom " + model.geom_name[feet[f]] + " has no sphere slot");
-      is_foot_slot[foot_slot[f]] = 1;
+      for (int j = 0; j < layout.sphere_contacts; ++j) is_foot_slot[foot_slot[f] + j] = 1;
     }
     touched.assign(size_t(pool.size()) * model.nbody, 0);
   }
@@ -128,7 +128,12 @@ struct PhysicsImpl {
       }
       // IsaacLab's ContactSensor air time at physics rate: a touchdown ends the air phase
       std::array<bool, 4> in_contact;
-      for (int f = 0; f < 4; ++f) in_contact[f] = norm(w.slot_force[foot_slot[f]]) > cfg.foot_contact_threshold;
+      for (int f = 0; f < 4; ++f) {
+        // the foot's force: the sum over its sphere slots (as sim::Engine)
+        sim::Vec3<float> fsum = w.slot_force[foot_slot[f]];
+        for (int j = 1; j < layout.sphere_contacts; ++j) fsum = fsum + w.slot_force[foot_slot[f] + j];
+        in_contact[f] = norm(fsum) > cfg.foot_contact_threshold;
+      }
       o.feet.update(in_contact, float(cfg.physics_dt));
     }
     for (int j = 0; j < 12; ++j) o.tau[j] = w.tau[6 + j];

@@ -49,12 +49,12 @@ struct Closest {
   Vec3<S> nf;
 };
 
-// closest point of triangle (a, b, c) (counter-clockwise from above) to q, folded into best.
+// closest point of triangle (a, b, c) (counter-clockwise from above) to q.
 // On the face when q's projection onto the plane is inside (tested in the x-y plane, which the
 // non-vertical triangle covers one-to-one, by the signs of the edge cross products), otherwise the
 // closest of the three edge points (Ericson 2005, Real-Time Collision Detection, 5.1.5, as selects).
 template <class S>
-void fold_triangle(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& c, const Vec3<S>& q, Closest<S>& best) {
+Closest<S> triangle_closest(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& c, const Vec3<S>& q) {
   const Vec3<S> nf = normalize_or(cross(b - a, c - a), Vec3<S>{S(0), S(0), S(1)});
   const S sd = dot(q - a, nf);
   const Vec3<S> proj = q - sd * nf;
@@ -79,13 +79,73 @@ void fold_triangle(const Vec3<S>& a, const Vec3<S>& b, const Vec3<S>& c, const V
   closer = d22 < de2;
   pe = select3(closer, p2, pe);
   de2 = select(closer, d22, de2);
-  const Vec3<S> p = select3(inside, proj, pe);
-  const S d2 = select(inside, sd * sd, de2);
-  // strictly closer than the best so far (ties keep the earlier triangle)
-  const Mask<S> better = d2 < best.d2;
-  best.d2 = select(better, d2, best.d2);
-  best.p = select3(better, p, best.p);
-  best.nf = select3(better, nf, best.nf);
+  return {select(inside, sd * sd, de2), select3(inside, proj, pe), nf};
+}
+
+// fold t into best where it is strictly closer (ties keep the earlier triangle) and ok holds
+template <class S>
+void fold_closest(const Closest<S>& t, const Mask<S>& ok, Closest<S>& best) {
+  const Mask<S> better = ok & (t.d2 < best.d2);
+  best.d2 = select(better, t.d2, best.d2);
+  best.p = select3(better, t.p, best.p);
+  best.nf = select3(better, t.nf, best.nf);
+}
+
+// every triangle of the cells x cells block (corner heights h, (cells + 1)^2 row-major, in the
+// block frame at its first vertex, height z0 there): each one's closest feature to q into tri
+// (2 cells^2 entries, T0 then T1 of each cell), the closest of all into best (fixed loop counts)
+template <class S>
+void block_closest(int cells, const S* h, const S& z0, const S& sres, const Vec3<S>& q, Closest<S>* tri,
+                   Closest<S>& best) {
+  const int nv = cells + 1;
+  best = {S(1e30), zero3<S>(), Vec3<S>{S(0), S(0), S(1)}};
+  for (int b = 0; b < cells; ++b)
+    for (int a = 0; a < cells; ++a) {
+      const S xa = S(a) * sres, xb = S(a + 1) * sres, ya = S(b) * sres, yb = S(b + 1) * sres;
+      const Vec3<S> v00{xa, ya, h[b * nv + a] - z0}, v10{xb, ya, h[b * nv + a + 1] - z0};
+      const Vec3<S> v01{xa, yb, h[(b + 1) * nv + a] - z0}, v11{xb, yb, h[(b + 1) * nv + a + 1] - z0};
+      Closest<S>* t = tri + 2 * (b * cells + a);
+      t[0] = triangle_closest(v00, v10, v11, q);  // T0
+      fold_closest(t[0], Mask<S>(true), best);
+      t[1] = triangle_closest(v00, v11, v01, q);  // T1
+      fold_closest(t[1], Mask<S>(true), best);
+    }
+}
+
+// the second face of a concave corner or edge: the closest of the triangles whose face is not
+// coplanar with the first's (n . n1 < cos 5 deg), whose closest point lies farther than
+// kSecondMerge from the first's and above the first's face plane (a concave corner: on a flat or
+// convex patch nothing qualifies, d2 stays 1e30)
+constexpr double kSecondCos = 0.9961946980917455;  // cos(5 deg)
+constexpr double kSecondMerge = 1e-3;              // m
+constexpr double kSecondAbove = 1e-5;              // m
+template <class S>
+Closest<S> second_closest(int ntri, const Closest<S>* tri, const Closest<S>& first) {
+  Closest<S> second{S(1e30), first.p, first.nf};
+  for (int t = 0; t < ntri; ++t) {
+    const Vec3<S> dp = tri[t].p - first.p;
+    const Mask<S> ok = (dot(tri[t].nf, first.nf) < S(kSecondCos)) & (dot(dp, dp) > S(kSecondMerge * kSecondMerge)) &
+                       (dot(dp, first.nf) > S(kSecondAbove));
+    fold_closest(tri[t], ok, second);
+  }
+  return second;
+}
+
+// the slot of a closest feature f (block frame at (x0, y0, z0), the centre at q; below: the centre
+// is under the surface; (sx, sy): the shift back of a centre clamped into the grid)
+//   d = sign |q - p|, depth = r - d, n = sign (q - p) / |q - p| (the face normal when |q - p| ~ 0)
+template <class S>
+void feature_contact(const Closest<S>& f, const Vec3<S>& q, const Mask<S>& below, const S& r, const S& margin,
+                     const S& x0, const S& y0, const S& z0, const S& sx, const S& sy, Contact<S>& out) {
+  const S dist = sqrt(f.d2);
+  const S sign = select(below, S(-1), S(1));
+  const Vec3<S> away = q - f.p;
+  const S inv = S(1) / max(dist, tiny<S>());
+  const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
+  out.n = select3(dist > normal_eps<S>(), n_dir, f.nf);
+  out.depth = r - sign * dist;
+  out.p = {f.p.x + x0 + sx, f.p.y + y0 + sy, f.p.z + z0};
+  out.active = out.depth > -margin;
 }
 
 // the lane-specific step: first cell of the block along one axis and the corner heights of the
@@ -111,8 +171,12 @@ int sphere_block_cells(double r, double margin, double res) {
 }
 
 template <class S>
-void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c_in, const S& r,
-                                const S& margin, Contact<S>& out) {
+void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>& c_in, const S& r, const S& margin,
+                                 int n, Contact<S>* out) {
+  if (n < 1 || n > 2 || cells < 1 || cells > kMaxSphereCells)
+    throw std::invalid_argument("sphere_heightfield_contacts: need 1 or 2 contacts and 1.." +
+                                std::to_string(kMaxSphereCells) + " cells, got " + std::to_string(n) + " and " +
+                                std::to_string(cells));
   const double res = hf.res();
   const double inv_res = 1.0 / res;
   // beyond the grid the surface is the border continued: the contact of the centre clamped into
@@ -131,28 +195,23 @@ void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>&
   // local frame at the block's first vertex (keeps float precise far from the origin)
   const S x0 = S(hf.origin_x() + i0 * res), y0 = S(hf.origin_y() + j0 * res), z0 = h[0];
   const Vec3<S> q{c.x - x0, c.y - y0, c.z - z0};
-  const S sres = S(res);
-  // every triangle of the block (fixed loop counts)
-  Closest<S> best{S(1e30), zero3<S>(), Vec3<S>{S(0), S(0), S(1)}};
-  for (int b = 0; b < cells; ++b)
-    for (int a = 0; a < cells; ++a) {
-      const S xa = S(a) * sres, xb = S(a + 1) * sres, ya = S(b) * sres, yb = S(b + 1) * sres;
-      const Vec3<S> v00{xa, ya, h[b * nv + a] - z0}, v10{xb, ya, h[b * nv + a + 1] - z0};
-      const Vec3<S> v01{xa, yb, h[(b + 1) * nv + a] - z0}, v11{xb, yb, h[(b + 1) * nv + a + 1] - z0};
-      fold_triangle(v00, v10, v11, q, best);  // T0
-      fold_triangle(v00, v11, v01, q, best);  // T1
-    }
+  Closest<S> tri[2 * kMaxSphereCells * kMaxSphereCells];
+  Closest<S> best;
+  block_closest(cells, h, z0, S(res), q, tri, best);
   // signed distance: negative when the centre is below the surface
   const Mask<S> below = c.z < hf.height(c.x, c.y);
-  const S dist = sqrt(best.d2);
-  const S sign = select(below, S(-1), S(1));
-  const Vec3<S> away = q - best.p;
-  const S inv = S(1) / max(dist, tiny<S>());
-  const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
-  out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
-  out.depth = r - sign * dist;
-  out.p = {best.p.x + x0 + (c_in.x - cx), best.p.y + y0 + (c_in.y - cy), best.p.z + z0};
-  out.active = out.depth > -margin;
+  const S sx = c_in.x - cx, sy = c_in.y - cy;
+  feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
+  if (n < 2) return;
+  const Closest<S> second = second_closest(2 * cells * cells, tri, best);
+  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
+  out[1].active = out[1].active & (second.d2 < S(1e29));
+}
+
+template <class S>
+void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r, const S& margin,
+                                Contact<S>& out) {
+  sphere_heightfield_contacts(hf, cells, c, r, margin, 1, &out);
 }
 
 template <class S>
@@ -233,13 +292,17 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
                      const Kinematics<S>& k, const Heightfield& hf, Contact<S>* slots) {
   check_workspace(ws, p, hf);
   // sphere slots: the fast path; the slot always names its geom, active says whether it touches
-  const int ns = int(layout.sphere_geoms.size());
-  for (int s = 0; s < ns; ++s) {
+  const int ns = layout.sphere_slots;
+  for (int s = 0; s < int(layout.sphere_geoms.size()); ++s) {
     const int g = layout.sphere_geoms[s];
     const Pose<S> X = geom_pose(m, k, g);
-    sphere_heightfield_contact(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), sphere_margin(m, p, k, g), slots[s]);
-    slots[s].body = m.geom_body[g];
-    slots[s].geom = g;
+    Contact<S>* out = slots + layout.sphere_slot(s);
+    sphere_heightfield_contacts(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), sphere_margin(m, p, k, g),
+                                layout.sphere_contacts, out);
+    for (int j = 0; j < layout.sphere_contacts; ++j) {
+      out[j].body = m.geom_body[g];
+      out[j].geom = g;
+    }
   }
   // body slots: FCL in double on the geoms that survive the cull, deepest merged contacts first
   FclWorkspace& f = *ws.fcl;
@@ -278,6 +341,10 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
   }
 }
 
+template void sphere_heightfield_contacts<double>(const Heightfield&, int, const Vec3<double>&, const double&,
+                                                  const double&, int, Contact<double>*);
+template void sphere_heightfield_contacts<float>(const Heightfield&, int, const Vec3<float>&, const float&,
+                                                 const float&, int, Contact<float>*);
 template void sphere_heightfield_contact<double>(const Heightfield&, int, const Vec3<double>&, const double&,
                                                  const double&, Contact<double>&);
 template void sphere_heightfield_contact<float>(const Heightfield&, int, const Vec3<float>&, const float&,
@@ -300,9 +367,13 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
 // sphere_heightfield_contact<float> per lane, with the lane-specific steps (block indices, the
 // field's origin, the corner heights, the inside/below test) done per lane on that lane's field
 // and the triangle folding in lanes: the same float operations in the same order as the scalar path
-[[gnu::flatten]] void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c_in,
-                                                       const Lane& r, const Lane& margin, Contact<Lane>& out) {
+[[gnu::flatten]] void sphere_heightfield_contacts_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c_in,
+                                                        const Lane& r, const Lane& margin, int n, Contact<Lane>* out) {
   using S = Lane;
+  if (n < 1 || n > 2 || cells < 1 || cells > kMaxSphereCells)
+    throw std::invalid_argument("sphere_heightfield_contacts_lanes: need 1 or 2 contacts and 1.." +
+                                std::to_string(kMaxSphereCells) + " cells, got " + std::to_string(n) + " and " +
+                                std::to_string(cells));
   const int nv = cells + 1;
   S h[(kMaxSphereCells + 1) * (kMaxSphereCells + 1)];
   S x0, y0, sres;
@@ -329,24 +400,20 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
   }
   const S z0 = h[0];
   const Vec3<S> q{c.x - x0, c.y - y0, c.z - z0};
-  Closest<S> best{S(1e30), zero3<S>(), Vec3<S>{S(0), S(0), S(1)}};
-  for (int b = 0; b < cells; ++b)
-    for (int a = 0; a < cells; ++a) {
-      const S xa = S(a) * sres, xb = S(a + 1) * sres, ya = S(b) * sres, yb = S(b + 1) * sres;
-      const Vec3<S> v00{xa, ya, h[b * nv + a] - z0}, v10{xb, ya, h[b * nv + a + 1] - z0};
-      const Vec3<S> v01{xa, yb, h[(b + 1) * nv + a] - z0}, v11{xb, yb, h[(b + 1) * nv + a + 1] - z0};
-      fold_triangle(v00, v10, v11, q, best);  // T0
-      fold_triangle(v00, v11, v01, q, best);  // T1
-    }
-  const S dist = sqrt(best.d2);
-  const S sign = select(below, S(-1), S(1));
-  const Vec3<S> away = q - best.p;
-  const S inv = S(1) / max(dist, tiny<S>());
-  const Vec3<S> n_dir{sign * away.x * inv, sign * away.y * inv, sign * away.z * inv};
-  out.n = select3(dist > normal_eps<S>(), n_dir, best.nf);
-  out.depth = r - sign * dist;
-  out.p = {best.p.x + x0 + (c_in.x - c.x), best.p.y + y0 + (c_in.y - c.y), best.p.z + z0};
-  out.active = out.depth > -margin;
+  Closest<S> tri[2 * kMaxSphereCells * kMaxSphereCells];
+  Closest<S> best;
+  block_closest(cells, h, z0, sres, q, tri, best);
+  const S sx = c_in.x - c.x, sy = c_in.y - c.y;
+  feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
+  if (n < 2) return;
+  const Closest<S> second = second_closest(2 * cells * cells, tri, best);
+  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
+  out[1].active = out[1].active & (second.d2 < S(1e29));
+}
+
+void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
+                                      const Lane& margin, Contact<Lane>& out) {
+  sphere_heightfield_contacts_lanes(hf, cells, c, r, margin, 1, &out);
 }
 
 template Lane sphere_margin<Lane>(const Model&, const ContactParams&, const Kinematics<Lane>&, int);

@@ -1,7 +1,8 @@
 // Contact detection against the terrain: fills the slots of sim/contact.h from the body poses.
 //
 // Two narrow phases, one stage (detect_contacts):
-// - sphere slots (the feet): the sphere fast path over S, sphere_heightfield_contact(). The contact
+// - sphere slots (the feet, ContactParams::sphere_contacts per sphere): the sphere fast path over
+//   S, sphere_heightfield_contacts(). The first contact
 //   is the closest point of the triangulated surface (sim/heightfield.h) to the centre c, searched
 //   among the triangles of a fixed block of cells x cells grid cells around c (cells sized once from
 //   r, margin and the resolution: a fixed loop count, no branch on values of S);
@@ -12,6 +13,9 @@
 //     p     = the closest surface point (on a face, an edge or a vertex: stair edges included).
 //   Exact while the closest point lies within r + margin of c horizontally, i.e. for any contact
 //   with depth <= 2 r + margin.
+//   The second slot of a sphere holds the second face of a concave corner (a foot in a hollow, at the
+//   foot of a stair riser): the closest point of the non-coplanar triangles rising above the first
+//   face (sphere_heightfield_contacts below); it is inactive on a planar or convex patch.
 //   The margin is velocity-aware (ContactParams): margin_s = min(margin + speculative_time |v_c|,
 //   max_margin), |v_c| the speed of the centre from the body velocities in Kinematics::v (filled by
 //   forward_kinematics(m, k, q, v), as sim::step's kinematics stage does; a Kinematics whose v was
@@ -49,6 +53,16 @@ int sphere_block_cells(double r, double margin, double res);
 template <class S>
 void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
                                 const S& margin, Contact<S>& out);
+
+// the sphere fast path with n = 1 or 2 contacts: out[0] as sphere_heightfield_contact (the
+// closest point); out[1] the second face of a concave corner or edge: the closest point among the
+// block's triangles whose face normal differs from out[0]'s face by more than 5 degrees, whose
+// closest point lies more than 1 mm from out[0]'s and more than 1e-5 m above out[0]'s face plane
+// (depth, normal and margin as for out[0]). On a planar or convex patch nothing qualifies:
+// out[1].active is false. Leaves body and geom; throws std::invalid_argument for another n.
+template <class S>
+void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
+                                 const S& margin, int n, Contact<S>* out);
 
 // FCL objects and patch buffers of the body path (defined in sim/collision_fcl.h)
 struct FclWorkspace;

@@ -367,21 +367,24 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
 void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
                          const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots, bool cull) {
   FclWorkspace& f = *ws.fcl;
-  const int ns = int(layout.sphere_geoms.size());
-  // sphere slots by FCL's projection
-  for (int s = 0; s < ns; ++s) {
+  const int ns = layout.sphere_slots;
+  // sphere slots by FCL's projection: its closest contact in the sphere's first slot (the others
+  // left inactive: FCL's merged contacts are not the fast path's concave-corner rule)
+  for (int s = 0; s < int(layout.sphere_geoms.size()); ++s) {
     const int g = layout.sphere_geoms[s];
-    Contact<double>& out = slots[s];
-    const int got = fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, &out, 1, sphere_margin(m, p, k, g));
-    if (got < 1) {
-      out = Contact<double>{};
-      out.n = {0.0, 0.0, 1.0};
-      out.depth = 0.0;
-      out.p = zero3<double>();
-      out.active = false;
+    for (int j = 0; j < layout.sphere_contacts; ++j) {
+      Contact<double>& out = slots[layout.sphere_slot(s, j)];
+      const int got = j > 0 ? 0 : fcl_geom_contacts(m, p, f, g, geom_pose(m, k, g), hf, cull, &out, 1, sphere_margin(m, p, k, g));
+      if (got < 1) {
+        out = Contact<double>{};
+        out.n = {0.0, 0.0, 1.0};
+        out.depth = 0.0;
+        out.p = zero3<double>();
+        out.active = false;
+      }
+      out.body = m.geom_body[g];
+      out.geom = g;
     }
-    out.body = m.geom_body[g];
-    out.geom = g;
   }
   // body slots as in detect_contacts
   int nfound = 0;

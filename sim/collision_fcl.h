@@ -107,7 +107,8 @@ void sort_deepest(Contact<double>* c, int n);
 int keep_body_slots(Contact<double>* c, int n, int slots, char* flag);
 
 // the FCL-only detection (oracle and benchmark baseline): as detect_contacts, but the sphere slots
-// too come from fcl_geom_contacts (with the same velocity-aware margin, from k.v); cull = false
+// too come from fcl_geom_contacts (with the same velocity-aware margin, from k.v; a sphere's closest
+// contact in its first slot, its other slots inactive); cull = false
 // hands every geom to the narrow phase
 void detect_contacts_fcl(const Model& m, const ContactLayout& layout, const ContactParams& p, CollisionWorkspace& ws,
                          const Kinematics<double>& k, const Heightfield& hf, Contact<double>* slots,

@@ -42,14 +42,17 @@ LaneCollisionWorkspace::LaneCollisionWorkspace(const Model& m, const ContactLayo
                                   " called with res " + std::to_string(fields[l]->res()) + ", margin " +
                                   std::to_string(p.margin));
   // sphere slots: the fast path in lanes; the slot always names its geom
-  const int ns = int(layout.sphere_geoms.size());
-  for (int s = 0; s < ns; ++s) {
+  const int ns = layout.sphere_slots;
+  for (int s = 0; s < int(layout.sphere_geoms.size()); ++s) {
     const int g = layout.sphere_geoms[s];
     const Pose<Lane> X = geom_pose(m, k, g);
-    sphere_heightfield_contact_lanes(fields, cw.sphere_cells[s], X.p, Lane(m.geom_size[g][0]),
-                                     sphere_margin(m, p, k, g), slots[s]);
-    slots[s].body = LaneInt(m.geom_body[g]);
-    slots[s].geom = LaneInt(g);
+    Contact<Lane>* out = slots + layout.sphere_slot(s);
+    sphere_heightfield_contacts_lanes(fields, cw.sphere_cells[s], X.p, Lane(m.geom_size[g][0]),
+                                      sphere_margin(m, p, k, g), layout.sphere_contacts, out);
+    for (int j = 0; j < layout.sphere_contacts; ++j) {
+      out[j].body = LaneInt(m.geom_body[g]);
+      out[j].geom = LaneInt(g);
+    }
   }
   // per lane: the highest ground under the robot (the xy box of the body origins grown by the
   // geoms' reach, the margin and the slack), one O(1) pyramid query per lane

@@ -41,6 +41,9 @@ struct LaneCollisionWorkspace {
 // (*hf[l], lane l of c, r, margin) bit for bit (defined in sim/collision.cpp next to the scalar one)
 void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
                                       const Lane& margin, Contact<Lane>& out);
+// the same for n = 1 or 2 contacts: lane l of out[0..n) equals sphere_heightfield_contacts<float>
+void sphere_heightfield_contacts_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
+                                       const Lane& margin, int n, Contact<Lane>* out);
 
 // slots (layout.nslot) of a block: lane l against *fields[l] (kLaneWidth fields, none null) with
 // the poses in k. Throws std::invalid_argument for a field of another resolution.

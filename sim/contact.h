@@ -1,7 +1,8 @@
 // Contacts as detection hands them to the solver: fixed slots per env, one mask per slot.
 //
-// Slots: every sphere geom of the Model (ANYmal D: the four feet) owns one slot, filled by the
-// sphere-vs-heightfield fast path; the other primitives (boxes, cylinders of the base, thighs,
+// Slots: every sphere geom of the Model (ANYmal D: the four feet) owns `sphere_contacts` slots
+// (default 2), filled by the sphere-vs-heightfield fast path: the closest surface point, then the
+// second face of a concave corner or edge (sim/collision.h); the other primitives (boxes, cylinders of the base, thighs,
 // shanks) share `body_slots` slots, filled by FCL for the shapes that survive the height cull
 // (the base's deepest first, then each body's deepest, then the deepest of the rest: keep_body_slots
 // in sim/collision_fcl.h). The count is fixed per Model so that a SIMD lane type (one lane = one env) can
@@ -45,6 +46,9 @@ struct ContactParams {
   double speculative_time = 0.01;  // s (two 5 ms steps: the speed also changes within a step)
   double max_margin = 0.05;        // m, >= margin
   int body_slots = 8;    // slots shared by the non-sphere primitives, per env
+  // slots per sphere geom: 1 = the closest surface point only; 2 = also the closest point of a
+  // second, non-coplanar face of a concave corner (a foot in a hollow or at a stair riser's foot)
+  int sphere_contacts = 2;
 };
 
 // one contact slot
@@ -58,12 +62,16 @@ struct Contact {
   Mask<S> active;  // slot holds a contact
 };
 
-// the slot layout of a Model: sphere geoms first (fixed), then the shared body slots
+// the slot layout of a Model: sphere geoms first (fixed, sphere_contacts consecutive slots each:
+// sphere s's contact j in slot sphere_slot(s, j)), then the shared body slots
 struct ContactLayout {
   explicit ContactLayout(const Model& m, const ContactParams& p = {});
-  std::vector<int> sphere_geoms;  // geom id of each fixed sphere slot, in geom order
+  std::vector<int> sphere_geoms;  // geom id of each sphere, in geom order
+  int sphere_contacts = 1;        // slots per sphere
+  int sphere_slots = 0;           // sphere_geoms.size() * sphere_contacts: the first body slot
   int body_slots = 0;             // shared slots after the sphere slots
-  int nslot = 0;                  // sphere_geoms.size() + body_slots
+  int nslot = 0;                  // sphere_slots + body_slots
+  int sphere_slot(int s, int j = 0) const { return s * sphere_contacts + j; }
 };
 
 }  // namespace sim

@@ -185,7 +185,7 @@ struct EngineImpl {
     for (int k = 0; k < m.nbody; ++k) P.force_max[k] = Lane(0.0f);
     for (int l = 0; l < W; ++l)
       for (int f = 0; f < nfoot; ++f) td_out[std::size_t(e0 + l) * nfoot + f] = 0, tda_out[std::size_t(e0 + l) * nfoot + f] = 0.0f;
-    const int ns = nfoot;
+    const int ns = lay.sphere_slots;
     const float dt = float(sp.dt);
     const Lane threshold(cfg.foot_contact_threshold);
     EngineProfile& pr = P.prof;
@@ -223,9 +223,11 @@ struct EngineImpl {
         });
       }
       // foot contact and air time (the task's FeetAirTime: a touchdown ends the air phase with
-      // t_air = air + dt), per lane
-      for (int f = 0; f < ns; ++f) {
-        const Lane ff = sqrt(dot(ws.slot_force[f], ws.slot_force[f]));
+      // t_air = air + dt), per lane; a foot's force is |sum of its sphere slots' forces|
+      for (int f = 0; f < nfoot; ++f) {
+        Vec3<Lane> fsum = ws.slot_force[lay.sphere_slot(f)];
+        for (int j = 1; j < lay.sphere_contacts; ++j) fsum = fsum + ws.slot_force[lay.sphere_slot(f, j)];
+        const Lane ff = sqrt(dot(fsum, fsum));
         const LaneMask on = ff > threshold;
         for (int l = 0; l < W; ++l) {
           const std::size_t i = std::size_t(e0 + l) * nfoot + f;

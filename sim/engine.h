@@ -30,7 +30,7 @@ struct EngineConfig {
   SimParams sim;                       // dt, solver, contact detection, gravity, motor limits
   int decimation = 4;                  // physics steps per step() call (policy dt = decimation dt)
   int threads = 1;                     // sim::ThreadPool parts (>= 1)
-  double foot_contact_threshold = 1.0; // N: a foot is in contact when its sphere slot force exceeds it
+  double foot_contact_threshold = 1.0; // N: a foot is in contact when its sphere slots' force exceeds it
   bool contacts = true;                // false: no detection and no contact solve (benchmarks)
   bool profile = false;                // time every stage of step() (Engine::profile(); benchmarks)
   // scan pattern, points (x, y) in the base's yaw frame (m); empty: no scan
@@ -68,7 +68,7 @@ class Engine {
 
   int num_envs() const;
   int num_blocks() const;
-  int num_feet() const;  // sphere slots
+  int num_feet() const;  // sphere geoms
   const Model& model() const;
   const EngineConfig& config() const;
 
@@ -92,7 +92,7 @@ class Engine {
   // per body (nbody): the largest |force| over the decimation steps of the body's non-sphere slots
   // (base, thigh and shank boxes/cylinders), N
   const float* body_force_max(int e) const;
-  // per foot (num_feet): |force| of the foot's sphere slot at the last physics step, N
+  // per foot (num_feet): |sum of the forces of the foot's sphere slots| at the last physics step, N
   const float* foot_force(int e) const;
   // per foot: in contact at the last physics step (force above the threshold)
   const std::uint8_t* foot_contact(int e) const;

@@ -27,6 +27,8 @@ void check_sim_params(const SimParams& sp) {
   require(std::isfinite(sp.contact.margin) && sp.contact.margin >= 0.0, "contact.margin", sp.contact.margin,
           "must be >= 0");
   require(sp.contact.body_slots >= 0, "contact.body_slots", sp.contact.body_slots, "must be >= 0");
+  require(sp.contact.sphere_contacts >= 1 && sp.contact.sphere_contacts <= 2, "contact.sphere_contacts",
+          sp.contact.sphere_contacts, "must be 1 or 2");
   const char* g[3] = {"gravity[0]", "gravity[1]", "gravity[2]"};
   for (int i = 0; i < 3; ++i) require(std::isfinite(sp.gravity[i]), g[i], sp.gravity[i], "must be finite");
   require(std::isfinite(sp.motor.saturation) && sp.motor.saturation > 0.0, "motor.saturation",

@@ -80,7 +80,7 @@ const bool registered = tools::register_command(
       sub.add_option("--env", o->env, "also print this env's base position and quaternion");
       sub.add_option("overrides", o->overrides,
                      "key=value settings: dt, solver.iterations, solver.erp, solver.slop, contact.margin, "
-                     "contact.body_slots, gravity.x|y|z, motor.saturation|effort|vmax, kp, kd, mu, "
+                     "contact.body_slots, contact.sphere_contacts, gravity.x|y|z, motor.saturation|effort|vmax, kp, kd, mu, "
                      "added_base_mass, decimation, action_scale, spawn_height, fall_height, fall_tilt");
       sub.callback([o] { run(*o); });
     });

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -225,14 +226,19 @@ TEST(DetectContacts, AnymalStandsOnFourFeet) {
   std::vector<Contact<double>> slots(a.layout.nslot);
   sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
   ASSERT_EQ(a.layout.sphere_geoms.size(), 4u);
-  for (int s = 0; s < 4; ++s) {
+  ASSERT_EQ(a.layout.sphere_contacts, 2);
+  for (int f = 0; f < 4; ++f) {
+    const int s = a.layout.sphere_slot(f);
     EXPECT_TRUE(slots[s].active) << s;
     EXPECT_NEAR(slots[s].depth, 0.0, 2e-3) << s;
     EXPECT_NEAR(slots[s].n.z, 1.0, 1e-12);
-    EXPECT_EQ(slots[s].geom, a.layout.sphere_geoms[s]);
+    EXPECT_EQ(slots[s].geom, a.layout.sphere_geoms[f]);
     EXPECT_EQ(a.m.body_name[slots[s].body].substr(3), "SHANK");
+    // flat ground has no second face
+    EXPECT_FALSE(slots[s + 1].active) << s + 1;
+    EXPECT_EQ(slots[s + 1].geom, a.layout.sphere_geoms[f]);
   }
-  for (int s = 4; s < a.layout.nslot; ++s) {
+  for (int s = a.layout.sphere_slots; s < a.layout.nslot; ++s) {
     EXPECT_FALSE(slots[s].active) << s;
     EXPECT_EQ(slots[s].body, -1);
   }
@@ -244,7 +250,7 @@ TEST(DetectContacts, AnymalStandsOnFourFeet) {
   sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
   for (int s = 0; s < a.layout.nslot; ++s) {
     EXPECT_EQ(ref[s].active, slots[s].active) << s;
-    if (s < 4) {
+    if (s < a.layout.sphere_slots) {
       EXPECT_NEAR(ref[s].depth, slots[s].depth, 1e-9);
     }
   }
@@ -388,7 +394,7 @@ TEST(DetectContacts, BaseKeepsASlotWhenLegsFillThem) {
     int base = 0;
     std::vector<int> bodies;
     double shallowest_leg = 1e9;
-    for (int s = 4; s < a.layout.nslot; ++s) {
+    for (int s = a.layout.sphere_slots; s < a.layout.nslot; ++s) {
       const Contact<double>& c = (*out)[s];
       ASSERT_TRUE(c.active) << s;
       if (c.body == 0) {
@@ -483,7 +489,8 @@ TEST(DetectContacts, FastFeetGetTheirContactEarlier) {
     sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
     sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
     int active = 0;
-    for (int s = 0; s < 4; ++s) {
+    for (int f = 0; f < 4; ++f) {
+      const int s = a.layout.sphere_slot(f);
       active += slots[s].active;
       EXPECT_EQ(ref[s].active, slots[s].active);
       if (slots[s].active) {
@@ -494,3 +501,108 @@ TEST(DetectContacts, FastFeetGetTheirContactEarlier) {
   }
 }
 }  // namespace
+
+namespace {
+
+// a field of 21 x 21 vertices at 0.1 m, origin (-1, -1), height f(x) of the vertex's x
+template <class F>
+Heightfield x_profile(F f) {
+  std::vector<float> h(21 * 21);
+  for (int j = 0; j < 21; ++j)
+    for (int i = 0; i < 21; ++i) h[j * 21 + i] = float(f(-1.0 + 0.1 * i));
+  return Heightfield(21, 21, 0.1, -1.0, -1.0, h);
+}
+
+// the fast path with two contacts per sphere, in S, on the centre c (margin 0.01)
+template <class S>
+std::array<Contact<S>, 2> two_contacts(const Heightfield& hf, const Vec3<double>& c) {
+  std::array<Contact<S>, 2> out;
+  const int cells = sim::sphere_block_cells(kR, 0.05, hf.res());
+  sim::sphere_heightfield_contacts(hf, cells, Vec3<S>{S(c.x), S(c.y), S(c.z)}, S(kR), S(0.01), 2, out.data());
+  return out;
+}
+
+// the two contacts are the expected faces' (depth d, normal n, in either order)
+template <class S>
+void expect_faces(const std::array<Contact<S>, 2>& out, const Vec3<double> (&n)[2], const double (&d)[2], double tol,
+                  const std::string& what) {
+  ASSERT_TRUE(out[0].active && out[1].active) << what;
+  const Vec3<double> n0{double(out[0].n.x), double(out[0].n.y), double(out[0].n.z)};
+  const int first = dist3(n0, n[0]) < dist3(n0, n[1]) ? 0 : 1;
+  for (int j = 0; j < 2; ++j) {
+    const int e = j == 0 ? first : 1 - first;
+    const Vec3<double> nj{double(out[j].n.x), double(out[j].n.y), double(out[j].n.z)};
+    EXPECT_LT(dist3(nj, n[e]), tol) << what << " slot " << j;
+    EXPECT_NEAR(double(out[j].depth), d[e], tol) << what << " slot " << j;
+  }
+}
+
+template <class S>
+void concave_and_planar(double tol) {
+  // a V-groove along y (faces z = 0.5 |x|): a sphere pressed 5 mm into both faces
+  const Heightfield groove = x_profile([](double x) { return 0.5 * std::fabs(x); });
+  const double s = std::sqrt(1.25);
+  const Vec3<double> nv[2] = {{-0.5 / s, 0.0, 1.0 / s}, {0.5 / s, 0.0, 1.0 / s}};
+  const double dv[2] = {0.005, 0.005};
+  expect_faces(two_contacts<S>(groove, {0.0, 0.03, (kR - 0.005) * s}), nv, dv, tol, "V-groove");
+  // off-centre: 2 mm into the x > 0 face, 1 mm gap to the other (within the margin)
+  {
+    // the centre's signed distances to the faces: d+ = (z - 0.5 x) / s, d- = (z + 0.5 x) / s
+    const double dp = kR - 0.002, dm = kR + 0.001;
+    const double z = s * (dp + dm) / 2.0, x = s * (dm - dp);
+    const double d2[2] = {0.002, -0.001};
+    expect_faces(two_contacts<S>(groove, {x, -0.27, z}), nv, d2, tol, "V-groove off-centre");
+  }
+  // the foot of a stair riser: tread z = 0 for x <= 0, riser z = 2 x up to the tread z = 0.2 at x >= 0.1;
+  // a sphere 3 mm into the lower tread and 4 mm into the riser
+  const Heightfield stair = x_profile([](double x) { return x > 0.05 ? 0.2 : 0.0; });
+  const double s5 = std::sqrt(5.0);
+  const double cz = kR - 0.003, cxr = (cz - s5 * (kR - 0.004)) / 2.0;
+  const Vec3<double> ns[2] = {{0.0, 0.0, 1.0}, {-2.0 / s5, 0.0, 1.0 / s5}};
+  const double ds[2] = {0.003, 0.004};
+  expect_faces(two_contacts<S>(stair, {cxr, 0.41, cz}), ns, ds, tol, "stair riser foot");
+  // one contact where there is no second face: flat ground, a slope, the stair's convex top edge
+  const Heightfield flat = field(TerrainType::Flat, 0);
+  const Heightfield slope = field(TerrainType::SlopeUp, 3);  // gradient 0.4 on x > 1, |y| < x - 1
+  const double g = 0.4, sg = std::sqrt(1 + g * g);
+  const Vec3<double> on_slope = Vec3<double>{2.0, 0.05, g * 1.0} + (kR - 0.004) * Vec3<double>{-g / sg, 0.0, 1.0 / sg};
+  const std::pair<const Heightfield*, Vec3<double>> single[] = {
+      {&flat, {0.123, -0.456, kR - 0.004}},
+      {&slope, on_slope},
+      {&stair, {0.11, 0.2, 0.2 + kR - 0.002}},   // on the upper tread, 1 cm from its edge
+      {&stair, {0.12, 0.2, 0.2 + kR + 0.002}},   // a 2 mm gap there
+  };
+  for (const auto& [hf, c] : single) {
+    const std::array<Contact<S>, 2> out = two_contacts<S>(*hf, c);
+    EXPECT_TRUE(out[0].active) << c.x << " " << c.z;
+    EXPECT_FALSE(out[1].active) << c.x << " " << c.z << ": second depth " << out[1].depth;
+  }
+  // the first slot is sphere_heightfield_contact's, bit for bit
+  Contact<S> one;
+  sim::sphere_heightfield_contact(stair, sim::sphere_block_cells(kR, 0.05, 0.1), Vec3<S>{S(cxr), S(0.41), S(cz)},
+                                  S(kR), S(0.01), one);
+  const std::array<Contact<S>, 2> two = two_contacts<S>(stair, {cxr, 0.41, cz});
+  EXPECT_EQ(one.depth, two[0].depth);
+  EXPECT_EQ(one.n.x, two[0].n.x);
+  EXPECT_EQ(one.p.z, two[0].p.z);
+}
+
+}  // namespace
+
+// a sphere in a concave corner (a V-groove, the foot of a stair riser) gets two active contacts
+// with the two face normals; on flat ground, a slope or a convex edge exactly one
+TEST(SphereFastPath, ConcaveCornerGetsTwoContacts) {
+  concave_and_planar<double>(1e-9);
+  concave_and_planar<float>(2e-5);
+}
+
+// a NaN centre: both slots inactive; sphere_contacts outside 1..2 is an error
+TEST(SphereFastPath, SecondContactNanAndBadCount) {
+  const Heightfield hf = x_profile([](double x) { return 0.5 * std::fabs(x); });
+  const std::array<Contact<double>, 2> out = two_contacts<double>(hf, {std::nan(""), 0.0, 0.03});
+  EXPECT_FALSE(out[0].active);
+  EXPECT_FALSE(out[1].active);
+  Contact<double> c[3];
+  EXPECT_THROW(sim::sphere_heightfield_contacts(hf, 3, Vec3<double>{0.0, 0.0, 0.03}, kR, 0.01, 3, c),
+               std::invalid_argument);
+}

@@ -115,6 +115,12 @@ struct Scenario {
 bool same_bits(const float* a, const float* b, int n) { return std::memcmp(a, b, sizeof(float) * n) == 0; }
 
 float norm(const sim::Vec3<float>& f) { return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z); }
+// the force of foot f: the sum over its sphere slots (sim::Engine's rule)
+sim::Vec3<float> foot_force(const sim::ContactLayout& lay, const sim::StepWorkspace<float>& ws, int f) {
+  sim::Vec3<float> sum = ws.slot_force[lay.sphere_slot(f)];
+  for (int j = 1; j < lay.sphere_contacts; ++j) sum = sum + ws.slot_force[lay.sphere_slot(f, j)];
+  return sum;
+}
 
 sim::EngineConfig config(int threads = 1) {
   sim::EngineConfig c;
@@ -140,7 +146,8 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
   sc.setup(eng);
   // the scalar reference
   const sim::ContactLayout lay(m, cfg.sim.contact);
-  const int ns = int(lay.sphere_geoms.size());
+  const int ns = int(lay.sphere_geoms.size());  // feet
+  const int nss = lay.sphere_slots;              // their slots (sphere_contacts per foot)
   sim::StepWorkspace<float> ws(m, lay);
   sim::CollisionWorkspace cws(m, lay, cfg.sim.contact, 0.1);
   std::vector<sim::State<float>> s(n, sim::State<float>(m, lay));
@@ -148,7 +155,7 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
   std::vector<std::vector<char>> was(n, std::vector<char>(ns, 0));
   for (int e = 0; e < n; ++e) s[e].q = sc.q0[e], s[e].v = sc.v0[e];
   std::vector<float> tg;
-  long body_slot_contacts = 0, mixed = 0;
+  long body_slot_contacts = 0, mixed = 0, second_slot_contacts = 0;
   const float dt = float(cfg.sim.dt);
   for (int t = 0; t < 250; ++t) {
     sc.targets(t, tg);
@@ -163,20 +170,22 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
       for (int k = 0; k < cfg.decimation; ++k) {
         sim::step(m, cfg.sim, lay, *fields().pick(e), sc.params[e], s[e], ws, cws, sim::Drive::JointTarget,
                   tg.data() + std::size_t(e) * m.njnt);
-        for (int c = ns; c < lay.nslot; ++c)
+        for (int f = 0; f < ns; ++f)
+          for (int j = 1; j < lay.sphere_contacts; ++j) second_slot_contacts += ws.contacts[lay.sphere_slot(f, j)].active;
+        for (int c = nss; c < lay.nslot; ++c)
           if (ws.contacts[c].body >= 0) {
             body_slot_contacts += ws.contacts[c].active;
             fmax[e][ws.contacts[c].body] = std::fmax(fmax[e][ws.contacts[c].body], norm(ws.slot_force[c]));
           }
         for (int f = 0; f < ns; ++f) {
-          const bool on = norm(ws.slot_force[f]) > float(cfg.foot_contact_threshold);
+          const bool on = norm(foot_force(lay, ws, f)) > float(cfg.foot_contact_threshold);
           if (on && !was[e][f]) ++td[e][f], tda[e][f] += air[e][f] + dt;
           air[e][f] = on ? 0.0f : air[e][f] + dt;
           was[e][f] = on;
         }
       }
       for (int j = 0; j < m.njnt; ++j) tau[e].push_back(ws.tau[6 + j]);
-      for (int f = 0; f < ns; ++f) ff[e].push_back(norm(ws.slot_force[f]));
+      for (int f = 0; f < ns; ++f) ff[e].push_back(norm(foot_force(lay, ws, f)));
       for (int c = 0; c < lay.nslot; ++c) active[e] += ws.contacts[c].active;
       if (e < W)
         for (int c = 0; c < lay.nslot; ++c) bodies[e][c] = ws.contacts[c].body;
@@ -199,7 +208,7 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
       }
     }
     // lanes of block 0 holding different bodies in one shared slot (the per-lane body ids)
-    for (int c = ns; c < lay.nslot; ++c)
+    for (int c = nss; c < lay.nslot; ++c)
       for (int e = 1; e < W; ++e)
         if (bodies[e][c] != bodies[0][c] && bodies[e][c] >= 0) {
           ++mixed;
@@ -209,6 +218,8 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
   // the run exercised the shared body slots, not only the feet
   EXPECT_GT(body_slot_contacts, 100);
   EXPECT_GT(mixed, 20);
+  // and the feet's second (concave-corner) slots
+  EXPECT_GT(second_slot_contacts, 0);
   // scan heights at the final pose: the field under each rotated pattern point
   for (int e = 0; e < n; ++e) {
     const float* q = eng.q(e);

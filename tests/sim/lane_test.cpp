@@ -242,12 +242,15 @@ void sphere_plane_contacts(const Model& m, const sim::ContactLayout& lay, double
     const sim::Vec3<S> gp{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])};
     const sim::Vec3<S> c = sim::transform_point(k.X_world[m.geom_body[g]], gp);
     const S dist = c.z - ground - S(m.geom_size[g][0]);
-    slots[i].n = {S(0), S(0), S(1)};
-    slots[i].p = {c.x, c.y, ground};
-    slots[i].depth = S(0) - dist;
-    slots[i].body = m.geom_body[g];
-    slots[i].geom = g;
-    slots[i].active = dist < S(margin);
+    for (int j = 0; j < lay.sphere_contacts; ++j) {  // a plane has no second face
+      sim::Contact<S>& out = slots[lay.sphere_slot(int(i), j)];
+      out.n = {S(0), S(0), S(1)};
+      out.p = {c.x, c.y, ground};
+      out.depth = S(0) - dist;
+      out.body = m.geom_body[g];
+      out.geom = g;
+      out.active = sim::Mask<S>(j == 0) & (dist < S(margin));
+    }
   }
 }
 

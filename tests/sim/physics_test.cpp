@@ -47,7 +47,7 @@ struct World {
   // deepest penetration of the foot (sphere) slots at the current contacts, m
   double max_foot_depth() const {
     double d = 0.0;
-    for (size_t k = 0; k < lay.sphere_geoms.size(); ++k)
+    for (int k = 0; k < lay.sphere_slots; ++k)
       if (ws.contacts[k].active) d = std::max(d, double(ws.contacts[k].depth));
     return d;
   }
@@ -167,8 +167,9 @@ TEST(Physics, AnymalStandsOnFlatGround) {
     EXPECT_NEAR(w.normal_force_sum() / mg, 1.0, 0.01) << "added " << added;
     EXPECT_LT(deepest, 0.01);
     // the feet carry it all (4 foot slots active, no body contact)
-    for (size_t k = 0; k < w.lay.sphere_geoms.size(); ++k) EXPECT_TRUE(w.ws.contacts[k].active) << k;
-    for (int k = int(w.lay.sphere_geoms.size()); k < w.lay.nslot; ++k) EXPECT_EQ(w.ws.normal_force[k], 0.0);
+    for (size_t k = 0; k < w.lay.sphere_geoms.size(); ++k)
+      EXPECT_TRUE(w.ws.contacts[w.lay.sphere_slot(int(k))].active) << k;
+    for (int k = w.lay.sphere_slots; k < w.lay.nslot; ++k) EXPECT_EQ(w.ws.normal_force[k], 0.0);
     // at rest: small base velocity, base well above the ground
     EXPECT_LT(std::abs(w.s.v[2]), 1e-3);
     EXPECT_GT(w.s.q[2], 0.3);

@@ -41,12 +41,17 @@ void plane_contacts(const Model& m, const ContactLayout& lay, double margin, con
     c.geom = g;
     c.active = dist < S(margin);
   };
-  // sphere slots: the sphere's lowest point
+  // sphere slots: the sphere's lowest point (a plane has no second face: the other slots inactive)
   for (size_t i = 0; i < lay.sphere_geoms.size(); ++i) {
     const int g = lay.sphere_geoms[i];
     const Vec3<S> c = world(g, zero3<S>());
     const S r = S(m.geom_size[g][0]);
-    fill(slots[i], g, c - r * n, dot(n, c) - S(pl.d) - r);
+    fill(slots[lay.sphere_slot(int(i))], g, c - r * n, dot(n, c) - S(pl.d) - r);
+    for (int j = 1; j < lay.sphere_contacts; ++j) {
+      Contact<S>& e = slots[lay.sphere_slot(int(i), j)];
+      fill(e, g, c - r * n, dot(n, c) - S(pl.d) - r);
+      e.active = false;
+    }
   }
   // body slots: box corners and cylinder rim points within the margin, deepest first
   struct Cand {
@@ -73,7 +78,7 @@ void plane_contacts(const Model& m, const ContactLayout& lay, double margin, con
     }
   }
   std::sort(cand.begin(), cand.end(), [](const Cand& a, const Cand& b) { return a.dist < b.dist; });
-  const int first = int(lay.sphere_geoms.size());
+  const int first = lay.sphere_slots;
   for (int i = 0; i < lay.body_slots; ++i) {
     Contact<S>& c = slots[first + i];
     if (i < int(cand.size())) {

@@ -9,6 +9,8 @@
 // BM_EngineScan/<scene>: as BM_Engine/<scene>/4096/1 with the task's 25 x 11 height scan (a full
 //   policy step of the task's physics).
 // BM_ContactsOff/<envs>/<threads>: contacts = false (no detection, no solve).
+// BM_SphereContacts/<scene>/<k>: as BM_Engine/<scene>/4096/1 with ContactParams::sphere_contacts = k
+//   (1: the closest point per foot only; 2, the default: also a concave corner's second face).
 // BM_Profile/<scene>: 4096 envs, 1 thread, EngineConfig::profile: each stage's share (%) of the step
 //   (actuation, kinematics, contacts, mass, bias, solve, integrate, outputs) and the wall ns per env
 //   physics step; the process CPU time of the row gives the absolute cost (shares x CPU / steps).
@@ -56,10 +58,12 @@ const char* scene_name(int scene) {
 // the stand-pose-plus-noise workload: env e at a spot of a 64 x 64 grid over [-8, 8]^2 with a random
 // yaw, the joints at the default pose plus up to 0.05 rad, base at the spawn height above the ground
 struct Workload {
-  Workload(int envs, int threads, int scene, bool contacts = true, bool profile = false, bool scan = false)
+  Workload(int envs, int threads, int scene, bool contacts = true, bool profile = false, bool scan = false,
+           int sphere_contacts = sim::ContactParams{}.sphere_contacts)
       : n(envs) {
     const sim::Model& m = anymal();
     sim::EngineConfig c;
+    c.sim.contact.sphere_contacts = sphere_contacts;
     c.threads = threads;
     c.contacts = contacts;
     c.profile = profile;
@@ -130,6 +134,20 @@ void BM_EngineScan(benchmark::State& state) {
   state.SetLabel(scene_name(scene));
 }
 BENCHMARK(BM_EngineScan)->DenseRange(0, 2)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+void BM_SphereContacts(benchmark::State& state) {
+  const int scene = int(state.range(0));
+  Workload w(4096, 1, scene, true, false, false, int(state.range(1)));
+  for (int k = 0; k < 10; ++k) w.step();  // settle (0.2 s) and warm up
+  for (auto _ : state) w.step();
+  report(state, w, w.eng->config().decimation);
+  state.SetLabel(scene_name(scene));
+}
+BENCHMARK(BM_SphereContacts)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ContactsOff(benchmark::State& state) {
   const int envs = int(state.range(0)), threads = int(state.range(1));

@@ -31,7 +31,10 @@ void feet_on_flat_ground(const sim::Model& m, const sim::ContactLayout& lay, dou
     const sim::Vec3<S> c =
         sim::transform_point(X, sim::Vec3<S>{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])});
     const S dist = c.z - S(m.geom_size[g][0]);
-    ws.contacts[k] = {{c.x, c.y, S(0)}, {S(0), S(0), S(1)}, -dist, m.geom_body[g], g, dist < S(margin)};
+    // a plane has no second face: the sphere's other slots stay inactive
+    ws.contacts[lay.sphere_slot(int(k))] = {{c.x, c.y, S(0)}, {S(0), S(0), S(1)}, -dist, m.geom_body[g], g, dist < S(margin)};
+    for (int j = 1; j < lay.sphere_contacts; ++j)
+      ws.contacts[lay.sphere_slot(int(k), j)] = {{c.x, c.y, S(0)}, {S(0), S(0), S(1)}, S(0), m.geom_body[g], g, false};
   }
 }
 

@@ -72,6 +72,7 @@ void apply_override(RolloutConfig& c, const std::string& kv) {
   else if (key == "solver.slop") c.sim.solver.slop = num();
   else if (key == "contact.margin") c.sim.contact.margin = num();
   else if (key == "contact.body_slots") c.sim.contact.body_slots = parse_int(key, value);
+  else if (key == "contact.sphere_contacts") c.sim.contact.sphere_contacts = parse_int(key, value);
   else if (key == "gravity.x") c.sim.gravity[0] = num();
   else if (key == "gravity.y") c.sim.gravity[1] = num();
   else if (key == "gravity.z") c.sim.gravity[2] = num();
@@ -90,7 +91,7 @@ void apply_override(RolloutConfig& c, const std::string& kv) {
   else
     throw std::invalid_argument("rollout: unknown key '" + key +
                                 "' (keys: dt, solver.iterations, solver.erp, solver.slop, contact.margin, "
-                                "contact.body_slots, gravity.x|y|z, motor.saturation, motor.effort, "
+                                "contact.body_slots, contact.sphere_contacts, gravity.x|y|z, motor.saturation, motor.effort, "
                                 "motor.vmax, kp, kd, mu, added_base_mass, decimation, action_scale, "
                                 "spawn_height, fall_height, fall_tilt)");
   check_rollout_config(c);
@@ -113,7 +114,8 @@ RolloutEnvs::RolloutEnvs(const sim::Model& m, const RolloutConfig& c, const sim:
   q_default_ = robot::anymal_d_default_joint_angles(m);
   for (int g : robot::anymal_d_foot_geoms(m))
     for (std::size_t k = 0; k < lay_.sphere_geoms.size(); ++k)
-      if (lay_.sphere_geoms[k] == g) foot_slot_.push_back(int(k));
+      if (lay_.sphere_geoms[k] == g)
+        for (int j = 0; j < lay_.sphere_contacts; ++j) foot_slot_.push_back(lay_.sphere_slot(int(k), j));
   target_.resize(m.njnt);
   fallen_now_.assign(n, 0);
   fallen_ever_.assign(n, 0);

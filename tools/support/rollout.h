@@ -46,7 +46,7 @@ struct RolloutConfig {
 };
 
 // key=value over RolloutConfig: dt, solver.iterations, solver.erp, solver.slop, contact.margin,
-// contact.body_slots, gravity.x|y|z, motor.saturation, motor.effort, motor.vmax, kp, kd, mu,
+// contact.body_slots, contact.sphere_contacts, gravity.x|y|z, motor.saturation, motor.effort, motor.vmax, kp, kd, mu,
 // added_base_mass, decimation, action_scale, spawn_height, fall_height, fall_tilt.
 // Throws std::invalid_argument naming the key (unknown key, or not key=value) or the value
 // (not a number, or out of range: checked with sim::check_sim_params and check_rollout_config).
@@ -108,7 +108,7 @@ class RolloutEnvs {
   sim::StepWorkspace<float> ws_;
   sim::CollisionWorkspace cws_;
   std::vector<double> q_default_;
-  std::vector<int> foot_slot_;          // slot index of each sphere slot that is a foot
+  std::vector<int> foot_slot_;          // every sphere slot of a foot (sphere_contacts per foot)
   std::vector<float> target_;           // njnt
   std::vector<char> fallen_now_, fallen_ever_, dead_;  // dead: non-finite, no longer stepped
   double t_ = 0.0;
