@@ -131,12 +131,35 @@ Closest<S> second_closest(int ntri, const Closest<S>* tri, const Closest<S>& fir
   return second;
 }
 
+template <class S>
+void feature_contact(const Closest<S>& f, const Vec3<S>& q, const Mask<S>& below, const S& r, const S& margin,
+                     const S& x0, const S& y0, const S& z0, const S& sx, const S& sy, Contact<S>& out);
+
+// the second slot: the second face's contact while the centre is above the surface (outside the
+// solid every surface point p bounds |c - p| >= r: depth = r - |c - p|); a centre under the
+// surface is the first slot's alone (as with one slot). Where there is no second face (or the
+// centre is under the surface): inactive with depth 0, point 0, normal +z (a cleared slot)
+template <class S>
+void second_contact(const Closest<S>* tri, int ntri, const Closest<S>& first, const Vec3<S>& q, const Mask<S>& below,
+                    const S& r, const S& margin, const S& x0, const S& y0, const S& z0, const S& sx, const S& sy,
+                    Contact<S>& out) {
+  const Closest<S> second = second_closest(ntri, tri, first);
+  const Mask<S> found = (second.d2 < S(1e29)) & !below;
+  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out);
+  out.active = out.active & found;
+  out.depth = select(found, out.depth, S(0));
+  out.p = select3(found, out.p, zero3<S>());
+  out.n = select3(found, out.n, Vec3<S>{S(0), S(0), S(1)});
+}
+
 // the slot of a closest feature f (block frame at (x0, y0, z0), the centre at q; below: the centre
 // is under the surface; (sx, sy): the shift back of a centre clamped into the grid)
 //   d = sign |q - p|, depth = r - d, n = sign (q - p) / |q - p| (the face normal when |q - p| ~ 0)
 template <class S>
 void feature_contact(const Closest<S>& f, const Vec3<S>& q, const Mask<S>& below, const S& r, const S& margin,
                      const S& x0, const S& y0, const S& z0, const S& sx, const S& sy, Contact<S>& out) {
+  // below: the sign of d (the first contact: the centre under the surface; the second: the centre
+  // under its own face's plane)
   const S dist = sqrt(f.d2);
   const S sign = select(below, S(-1), S(1));
   const Vec3<S> away = q - f.p;
@@ -203,9 +226,7 @@ void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>
   const S sx = c_in.x - cx, sy = c_in.y - cy;
   feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
   if (n < 2) return;
-  const Closest<S> second = second_closest(2 * cells * cells, tri, best);
-  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
-  out[1].active = out[1].active & (second.d2 < S(1e29));
+  second_contact(tri, 2 * cells * cells, best, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
 }
 
 template <class S>
@@ -406,9 +427,7 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
   const S sx = c_in.x - c.x, sy = c_in.y - c.y;
   feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
   if (n < 2) return;
-  const Closest<S> second = second_closest(2 * cells * cells, tri, best);
-  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
-  out[1].active = out[1].active & (second.d2 < S(1e29));
+  second_contact(tri, 2 * cells * cells, best, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
 }
 
 void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,

@@ -58,8 +58,8 @@ void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>&
 // closest point); out[1] the second face of a concave corner or edge: the closest point among the
 // block's triangles whose face normal differs from out[0]'s face by more than 5 degrees, whose
 // closest point lies more than 1 mm from out[0]'s and more than 1e-5 m above out[0]'s face plane
-// (depth, normal and margin as for out[0]). On a planar or convex patch nothing qualifies:
-// out[1].active is false. Leaves body and geom; throws std::invalid_argument for another n.
+// (depth, normal and margin as for out[0]), while the centre is above the surface (a centre under
+// it: out[0] alone). On a planar or convex patch nothing qualifies: out[1].active is false. Leaves body and geom; throws std::invalid_argument for another n.
 template <class S>
 void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
                                  const S& margin, int n, Contact<S>* out);

@@ -250,7 +250,7 @@ TEST(DetectContacts, AnymalStandsOnFourFeet) {
   sim::detect_contacts_fcl(a.m, a.layout, a.p, ws, k, hf, ref.data());
   for (int s = 0; s < a.layout.nslot; ++s) {
     EXPECT_EQ(ref[s].active, slots[s].active) << s;
-    if (s < a.layout.sphere_slots) {
+    if (s < a.layout.sphere_slots && slots[s].active) {
       EXPECT_NEAR(ref[s].depth, slots[s].depth, 1e-9);
     }
   }
@@ -276,15 +276,15 @@ TEST(DetectContacts, AnymalOnItsBackTouchesWithTheBase) {
   sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
   std::vector<Contact<double>> slots(a.layout.nslot);
   sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
-  for (int s = 0; s < 4; ++s) EXPECT_FALSE(slots[s].active) << "foot " << s;
-  ASSERT_TRUE(slots[4].active);
-  for (int s = 4; s < a.layout.nslot; ++s) {
+  for (int s = 0; s < a.layout.sphere_slots; ++s) EXPECT_FALSE(slots[s].active) << "foot slot " << s;
+  ASSERT_TRUE(slots[a.layout.sphere_slots].active);
+  for (int s = a.layout.sphere_slots; s < a.layout.nslot; ++s) {
     if (!slots[s].active) continue;
     EXPECT_EQ(slots[s].body, 0) << "slot " << s << " geom " << a.m.geom_name[slots[s].geom];
     EXPECT_NEAR(slots[s].n.z, 1.0, 1e-6);
     EXPECT_LE(slots[s].depth, 0.005 + 1e-6);
   }
-  EXPECT_NEAR(slots[4].depth, 0.005, 1e-6);
+  EXPECT_NEAR(slots[a.layout.sphere_slots].depth, 0.005, 1e-6);
 }
 
 // float runs the same stage to ~1e-5 of double: ANYmal near rough ground, noisy joint angles
@@ -311,7 +311,8 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
     sim::forward_kinematics(a.m, kf, qf.data());
     sim::detect_contacts(a.m, a.layout, a.p, ws, kd, hf, sd.data());
     sim::detect_contacts(a.m, a.layout, a.p, ws, kf, hf, sf.data());
-    for (int s = 0; s < 4; ++s) {
+    for (int f = 0; f < 4; ++f) {
+      const int s = a.layout.sphere_slot(f);  // the first slots (the second: SecondSlotFloatAgreesWithDouble)
       // away from the activation threshold both must agree on activity
       if (std::fabs(sd[s].depth + a.p.margin) > 1e-4) {
         EXPECT_EQ(bool(sf[s].active), sd[s].active) << trial;
@@ -324,6 +325,54 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
     }
   }
   EXPECT_GT(compared, 3000);
+}
+
+// the second slots in float and double on rough ground: where both are active they agree to
+// ~1e-5; their activity may differ only where the acceptance rule's thresholds (5 degrees, 1 mm,
+// 1e-5 m above the first face) or the first slot's choice between two equally close faces flip
+// (a discontinuity of the rule, not an error of either path)
+TEST(DetectContacts, SecondSlotFloatAgreesWithDouble) {
+  Anymal a;
+  const Heightfield hf = field(TerrainType::Rough, 3);
+  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
+  sim::Kinematics<double> kd(a.m);
+  sim::Kinematics<float> kf(a.m);
+  std::vector<Contact<double>> sd(a.layout.nslot);
+  std::vector<Contact<float>> sf(a.layout.nslot);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double z0 = 1.0 - (a.lowest_foot(1.0) - kR);
+  int both = 0, differ = 0, active = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<double> q = a.q;
+    q[0] = 3.0 * u(rng);
+    q[1] = 3.0 * u(rng);
+    q[2] = z0 + double(hf.height(q[0], q[1])) + 0.03 * u(rng);
+    for (int i = 0; i < a.m.njnt; ++i) q[7 + i] += 0.2 * u(rng);
+    std::vector<float> qf(q.begin(), q.end());
+    sim::forward_kinematics(a.m, kd, q.data());
+    sim::forward_kinematics(a.m, kf, qf.data());
+    sim::detect_contacts(a.m, a.layout, a.p, ws, kd, hf, sd.data());
+    sim::detect_contacts(a.m, a.layout, a.p, ws, kf, hf, sf.data());
+    for (int f = 0; f < 4; ++f) {
+      const int s = a.layout.sphere_slot(f, 1);
+      active += sd[s].active;
+      // the same first contact (not a tie between two faces) and away from the activation threshold
+      const int s0 = a.layout.sphere_slot(f);
+      if (dist3({sf[s0].p.x, sf[s0].p.y, sf[s0].p.z}, sd[s0].p) > 1e-4 || std::fabs(sd[s].depth + a.p.margin) < 1e-4)
+        continue;
+      differ += bool(sf[s].active) != sd[s].active;
+      if (!(sd[s].active && sf[s].active)) continue;
+      ++both;
+      EXPECT_NEAR(sf[s].depth, sd[s].depth, 2e-5) << trial << " slot " << s;
+      EXPECT_LT(dist3({sf[s].p.x, sf[s].p.y, sf[s].p.z}, sd[s].p), 2e-5) << trial << " slot " << s;
+      EXPECT_LT(dist3({sf[s].n.x, sf[s].n.y, sf[s].n.z}, sd[s].n), 1e-3) << trial << " slot " << s;
+    }
+  }
+  // measured (17:20 UTC): 631 active, 620 compared, 10 differ in activity
+  std::printf("second slots: %d active (double), %d compared, %d differ in activity\n", active, both, differ);
+  EXPECT_GT(both, 500);
+  EXPECT_LE(differ, both / 50);
 }
 
 TEST(DetectContacts, RejectsAWorkspaceOfAnotherResolution) {
@@ -592,7 +641,7 @@ void concave_and_planar(double tol) {
 // a sphere in a concave corner (a V-groove, the foot of a stair riser) gets two active contacts
 // with the two face normals; on flat ground, a slope or a convex edge exactly one
 TEST(SphereFastPath, ConcaveCornerGetsTwoContacts) {
-  concave_and_planar<double>(1e-9);
+  concave_and_planar<double>(1e-6);  // the field's heights are floats
   concave_and_planar<float>(2e-5);
 }
 

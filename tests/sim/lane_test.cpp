@@ -274,7 +274,7 @@ TEST(Lane, ThousandContactStepsMatchScalarFloatBitForBit) {
   sim::SimParams sp;
   sp.contact.body_slots = 0;  // the feet's sphere slots only (body slots come from FCL detection)
   const sim::ContactLayout lay(m, sp.contact);
-  ASSERT_EQ(lay.nslot, 4);
+  ASSERT_EQ(lay.nslot, lay.sphere_slots);
   const std::vector<double> qdef = robot::anymal_d_default_joint_angles(m);
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
