@@ -115,6 +115,26 @@ TEST(Locomotion, TimeOutEndsTheEpisodeWithItsFlag) {
   EXPECT_DOUBLE_EQ(sum, r.reward);
 }
 
+TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
+  // the spawn (0.6 m, default pose) settles onto the feet: no base contact, no termination in 2 s,
+  // the base at the stand height. Friction from 0.6: at mu 0.5 (the range's low end) the zero-action
+  // stance slides apart to a 0.32 m base height (measured; 0.55 and up stand at 0.54 m)
+  rl::LocomotionConfig c;  // noise, pushes (not before 10 s), added mass on
+  c.randomization.friction_lo = 0.6;
+  Tasks src({task(0.0, 2.0)});
+  rl::Locomotion env(c, world().model, world().terrain, 8, 2, src, 2);
+  env.reset();
+  std::vector<float> a(12 * 8, 0.0f);
+  for (int k = 0; k < 100; ++k) {
+    env.step(a.data());
+    for (int e = 0; e < 8; ++e) ASSERT_FALSE(env.dones()[e]) << "env " << e << " step " << k;
+  }
+  for (int e = 0; e < 8; ++e) {
+    EXPECT_GT(env.base_height(e), 0.45) << e;
+    EXPECT_LT(env.base_height(e), 0.6) << e;
+  }
+}
+
 std::vector<float> actions(int n, int k) {
   std::vector<float> a(12 * n);
   for (size_t i = 0; i < a.size(); ++i) a[i] = 0.3f * std::sin(0.7f * float(i) + 0.4f * float(k));
