@@ -141,7 +141,7 @@ const bool registered = tools::register_command(
           "--cell-seconds, at least one (MuJoCo at 16384 envs: one step per env, ~1-2 s). Full run: "
           "envs 1,64,1024,4096,16384, 5 repetitions of ~0.3 s, policy step at 4096 and 16384 envs; --quick: envs "
           "1,64,4096, 16 prototypes, 3 repetitions of ~0.1 s within 1.5 s, policy step at 4096 envs.");
-      sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs) and shorter repetitions (< 60 s)");
+      sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs), 16 prototypes, shorter repetitions");
       sub.add_flag("--profile", o->profile,
                    "also time Herd's stages (sim::EngineProfile) in one extra repetition per scene at the largest "
                    "--envs, 1 thread");
