@@ -225,6 +225,8 @@ TEST(StandMujoco, RoughLevel3) {
 // RH foot lands at (-0.60, -0.30, 0.044), MuJoCo's at (-0.51, -0.35, 0.085) held by 4 contacts
 // against neighbouring facets; Herd has one contact per foot sphere (the closest point), which
 // cannot wedge a foot between two facets. Needs more than one contact slot per foot.
+// With two slots per foot (the second face of a concave corner, 17:26 UTC): unchanged, Herd 0.4684 m
+// vs MuJoCo (Coulomb) 0.4901 m, defaults 0.4797 m: the second face alone does not hold this foot.
 TEST(StandMujoco, DISABLED_RoughWedgedFoot) { rough_drop(3, Spot{0.0, 0.0}, true); }
 
 // level 2 and 3 stairs, up and down: on the platform, and half on the first step edge (base over the
