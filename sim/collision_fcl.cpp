@@ -90,6 +90,78 @@ int feature_points(const Model& m, int g, const Pose<double>& X, const Vec3<doub
   return k;
 }
 
+// the separation tests' slack: a prism proved further from the shape than margin + this is
+// beyond FCL's error too (its GJK tolerance is 1e-6), so FCL would have found no contact
+constexpr double kSeparationSlack = 1e-4;  // m
+
+// a box or cylinder in world coordinates, for support queries
+struct ShapeAxes {
+  bool box = true;
+  Vec3<double> c;     // centre
+  Vec3<double> a[3];  // geom axes (the columns of R)
+  double s[3] = {};   // box half extents; cylinder radius, half length
+};
+
+ShapeAxes shape_axes(const Model& m, int g, const Pose<double>& X) {
+  ShapeAxes S;
+  S.box = m.geom_type[g] == GeomType::Box;
+  S.c = X.p;
+  for (int j = 0; j < 3; ++j) {
+    S.a[j] = {X.R(0, j), X.R(1, j), X.R(2, j)};
+    S.s[j] = m.geom_size[g][j];
+  }
+  return S;
+}
+
+// the shape's half extent about its centre along unit u (its support function):
+// box sum_i s_i |u . a_i|; cylinder h |u . a_z| + r sqrt(1 - (u . a_z)^2)
+double half_extent(const ShapeAxes& S, const Vec3<double>& u) {
+  if (S.box)
+    return S.s[0] * std::fabs(dot(u, S.a[0])) + S.s[1] * std::fabs(dot(u, S.a[1])) + S.s[2] * std::fabs(dot(u, S.a[2]));
+  const double az = dot(u, S.a[2]);
+  return S.s[1] * std::fabs(az) + S.s[0] * std::sqrt(std::max(0.0, 1.0 - az * az));
+}
+
+// do the projections of the shape and of the prism's 6 vertices pv on axis u (any length) lie
+// further apart than gap? (a lower bound of their distance; a degenerate or NaN axis: no)
+bool axis_separates(const ShapeAxes& S, const Vec3<double>* pv, Vec3<double> u, double gap) {
+  const double l2 = dot(u, u);
+  if (!(l2 > 1e-20)) return false;
+  u = (1.0 / std::sqrt(l2)) * u;
+  double lo = dot(u, pv[0]), hi = lo;
+  for (int i = 1; i < 6; ++i) {
+    const double d = dot(u, pv[i]);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  const double c = dot(u, S.c), h = half_extent(S, u);
+  return c - h - hi > gap || lo - (c + h) > gap;
+}
+
+// a proof that the shape and the prism pv (top a, b, c, then the bottom) are further apart than
+// gap, by separating axes (Ericson 2005, 5.2.1; the face normal and the coordinate axes are tested
+// before): the prism's wall normals, the shape's face normals (box) or axis (cylinder), their
+// cross products with the prism's edges, and for a cylinder the radial direction to the prism
+bool prism_apart(const ShapeAxes& S, const Vec3<double>* pv, double gap) {
+  const Vec3<double> z{0.0, 0.0, 1.0};
+  const Vec3<double> e[4] = {pv[1] - pv[0], pv[2] - pv[1], pv[0] - pv[2], z};
+  for (int i = 0; i < 3; ++i)
+    if (axis_separates(S, pv, cross(e[i], z), gap)) return true;
+  const int na = S.box ? 3 : 1;
+  for (int j = 0; j < na; ++j) {
+    const Vec3<double>& a = S.box ? S.a[j] : S.a[2];
+    if (axis_separates(S, pv, a, gap)) return true;
+    for (int i = 0; i < 4; ++i)
+      if (axis_separates(S, pv, cross(a, e[i]), gap)) return true;
+  }
+  if (!S.box) {
+    // from the axis towards the top's centroid, perpendicular to the axis
+    const Vec3<double> d = (1.0 / 3.0) * (pv[0] + pv[1] + pv[2]) - S.c;
+    if (axis_separates(S, pv, d - dot(d, S.a[2]) * S.a[2], gap)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void sort_deepest(Contact<double>* c, int n) {
@@ -191,6 +263,8 @@ FclWorkspace::FclWorkspace(const Model& m, const ContactParams& p, double res) :
   cand.resize(9 * max_tris + 1);
   fallback.resize(max_tris);
   fallback_tri.resize(max_tris);
+  pending_tri.resize(max_tris);
+  pending_deepest.resize(max_tris);
   tri_features.resize(max_tris);
   found.resize(std::size_t(m.ngeom) * kMaxGeomContacts);
   keep_flag.resize(found.size());
@@ -226,15 +300,18 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
       gp.verts[b * nv + a] = fcl::Vector3d(hf.origin_x() + (i0 + a) * res, hf.origin_y() + (j0 + b) * res,
                                            double(hf.at(i0 + a, j0 + b)));
   const int ntri = int(gp.tris.size());
-  for (int t = 0; t < ntri; ++t) {
+  // face normals (every triangle's for the sphere; for boxes and cylinders only those of the
+  // triangles near the shape, in the loop below)
+  auto face_normal = [&](int t) {
     const fcl::Triangle& tr = gp.tris[t];
     const fcl::Vector3d n = (gp.verts[tr[1]] - gp.verts[tr[0]]).cross(gp.verts[tr[2]] - gp.verts[tr[0]]);
     ws.face_n[t] = unit(to_vec(n));
-  }
+  };
   const int body = m.geom_body[g];
   int n = 0;
 
   if (m.geom_type[g] == GeomType::Sphere) {
+    for (int t = 0; t < ntri; ++t) face_normal(t);
     // closest surface point by FCL's point-triangle projection, signed as in sim/collision.h
     const fcl::Vector3d c(X.p.x, X.p.y, X.p.z);
     double best = 1e300;
@@ -270,8 +347,9 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
   // feature points within the margin of the triangle's plane and over the triangle are its
   // contacts; with none, FCL decides
   const fcl::Transform3d tf = to_fcl(X);
+  const ShapeAxes shape = shape_axes(m, g, X);
   const fcl::Transform3d eye = fcl::Transform3d::Identity();
-  int nfall = 0;
+  int nfall = 0, npend = 0;
   std::fill(ws.tri_features.begin(), ws.tri_features.begin() + ntri, char(0));
   for (int t = 0; t < ntri; ++t) {
     const fcl::Triangle& tr = gp.tris[t];
@@ -281,6 +359,7 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
         std::max({a[1], b[1], c[1]}) < X.p.y - e.y - margin || std::min({a[1], b[1], c[1]}) > X.p.y + e.y + margin ||
         top < X.p.z - e.z - margin || bottom > X.p.z + e.z)
       continue;
+    face_normal(t);
     // the contact manifold on this triangle: the shape's feature points under its plane (or above
     // it by less than the margin) whose projection along the face normal falls inside the
     // triangle (exact on planar ground)
@@ -305,8 +384,39 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     // the deepest feature is the shape's support along -nf: further above the plane than the
     // margin, the triangle cannot touch
     if (on_face > 0 || !(deepest > -margin)) continue;
-    // FCL against the triangle's prism: GJK + EPA when the support is under the plane, else the
-    // distance (a gap within the margin)
+    ws.pending_tri[npend] = t;
+    ws.pending_deepest[npend++] = deepest;
+  }
+  // is triangle t coplanar with one that gave feature contacts? (its FCL contacts are dropped)
+  auto covered = [&](int t) {
+    const fcl::Vector3d& a = gp.verts[gp.tris[t][0]];
+    for (int u = 0; u < ntri; ++u) {
+      if (!ws.tri_features[u]) continue;
+      const Vec3<double> d = to_vec(gp.verts[gp.tris[u][0]] - a);
+      if (dot(ws.face_n[u], ws.face_n[t]) > 1.0 - 1e-12 && std::fabs(dot(ws.face_n[u], d)) < 1e-9) return true;
+    }
+    return false;
+  };
+  // the triangles with the support within the margin of their plane but no feature contact:
+  // FCL against the triangle's prism, GJK + EPA when the support is under the plane, else the
+  // distance (a gap within the margin). FCL is skipped (the prefilter) where its contact would
+  // be dropped as covered, or where separating axes prove the prism further than the margin
+  // (then FCL finds no contact within it either)
+  for (int i = 0; i < npend; ++i) {
+    const int t = ws.pending_tri[i];
+    const double deepest = ws.pending_deepest[i];
+    const fcl::Triangle& tr = gp.tris[t];
+    const fcl::Vector3d &a = gp.verts[tr[0]], &b = gp.verts[tr[1]], &c = gp.verts[tr[2]];
+    const double bottom = std::min({a[2], b[2], c[2]}) - kPrismDepth;
+    const Vec3<double>& nf = ws.face_n[t];
+    const Vec3<double> A = to_vec(a), B = to_vec(b), C = to_vec(c);
+    if (ws.prefilter) {
+      const Vec3<double> P[6] = {A, B, C, {A.x, A.y, bottom}, {B.x, B.y, bottom}, {C.x, C.y, bottom}};
+      if (covered(t) || prism_apart(shape, P, margin + kSeparationSlack)) {
+        ++ws.narrow_skipped;
+        continue;
+      }
+    }
     std::vector<fcl::Vector3d>& pv = *ws.prism_verts[t];
     pv[0] = a;
     pv[1] = b;
@@ -315,6 +425,7 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
     pv[4] = fcl::Vector3d(b[0], b[1], bottom);
     pv[5] = fcl::Vector3d(c[0], c[1], bottom);
     ws.cres.clear();
+    ws.narrow_calls += deepest > 0.0;
     if (deepest > 0.0 && fcl::collide(gp.shape.get(), tf, ws.prisms[t].get(), eye, ws.creq, ws.cres) > 0) {
       // an edge of the shape across the triangle: FCL's EPA contact. FCL 0.7 with GST_INDEP:
       // EPA's normal in the shape's frame, from the shape into the prism; penetration_depth =
@@ -329,6 +440,7 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
       continue;
     }
     ws.dres.clear();
+    ++ws.narrow_calls;
     const double d = fcl::distance(gp.shape.get(), tf, ws.prisms[t].get(), eye, ws.dreq, ws.dres);
     if (!(d >= 0.0 && d < margin)) continue;
     // the terrain point is the one on the prism (not above the plane; FCL 0.7's point order
@@ -345,17 +457,8 @@ int fcl_geom_contacts(const Model& m, const ContactParams& p, FclWorkspace& ws, 
   }
   // FCL contacts of triangles coplanar with one that gave feature contacts are the same plane,
   // already covered exactly: dropped
-  for (int f = 0; f < nfall; ++f) {
-    const int t = ws.fallback_tri[f];
-    const fcl::Vector3d& a = gp.verts[gp.tris[t][0]];
-    bool covered = false;
-    for (int u = 0; u < ntri && !covered; ++u) {
-      if (!ws.tri_features[u]) continue;
-      const Vec3<double> d = to_vec(gp.verts[gp.tris[u][0]] - a);
-      covered = dot(ws.face_n[u], ws.face_n[t]) > 1.0 - 1e-12 && std::fabs(dot(ws.face_n[u], d)) < 1e-9;
-    }
-    if (!covered) ws.cand[n++] = ws.fallback[f];
-  }
+  for (int f = 0; f < nfall; ++f)
+    if (!covered(ws.fallback_tri[f])) ws.cand[n++] = ws.fallback[f];
   const int kept = merge(ws.cand.data(), n, kMergeDistance, std::min(kMaxGeomContacts, max_out));
   for (int i = 0; i < kept; ++i) {
     out[i] = ws.cand[i];

@@ -74,6 +74,8 @@ struct FclWorkspace {
   std::vector<Contact<double>> cand;          // candidates of one geom (9 max triangles + 1)
   std::vector<Contact<double>> fallback;      // EPA contacts of one geom (max triangles)
   std::vector<int> fallback_tri;              // their triangles
+  std::vector<int> pending_tri;               // triangles for FCL of one geom (max triangles)
+  std::vector<double> pending_deepest;        // their shape support's depth under the plane
   std::vector<char> tri_features;             // triangle gave feature-point contacts
   std::vector<Contact<double>> found;         // merged contacts of one detection call
   std::vector<char> keep_flag;                // scratch of keep_body_slots (found.size())
@@ -83,6 +85,11 @@ struct FclWorkspace {
   fcl::CollisionResultd cres;
   fcl::DistanceRequestd dreq;
   fcl::DistanceResultd dres;
+  // the separation tests before each FCL call (false: every candidate prism goes to FCL, the
+  // tests' reference; the contacts are the same)
+  bool prefilter = true;
+  long narrow_calls = 0;  // fcl::collide + fcl::distance calls so far (counted, never reset here)
+  long narrow_skipped = 0;  // prisms the separation tests proved apart (FCL not called)
 };
 
 // FCL contacts of geom g at pose X (world <- geom) against hf, merged (rule above), deepest first;

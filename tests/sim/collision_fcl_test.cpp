@@ -2,11 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "robot/anymal_d.h"
+#include "sim/collision.h"
+#include "sim/kinematics.h"
 #include "terrain/generators.h"
 
 namespace {
@@ -234,6 +239,86 @@ TEST(FclPath, CullNeverDropsAContact) {
     EXPECT_GT(culled, 300) << terrain::terrain_type_name(type);
     EXPECT_GT(touching, 300) << terrain::terrain_type_name(type);
   }
+}
+
+// the separation tests before FCL change no contact: ANYmal D's body geoms at random near-ground
+// poses (base height, attitude and joints perturbed around the stand) on every terrain type give
+// the same merged contacts with and without the prefilter, and the prefilter skips FCL calls
+TEST(FclPath, PrefilterKeepsEveryContact) {
+  const sim::Model m = robot::load_anymal_d();
+  const sim::ContactParams p;
+  const sim::ContactLayout layout(m, p);
+  std::vector<double> q0(m.nq, 0.0);
+  q0[3] = 1.0;
+  const std::vector<double> j0 = robot::anymal_d_default_joint_angles(m);
+  for (int i = 0; i < m.njnt; ++i) q0[7 + i] = j0[i];
+  sim::Kinematics<double> k(m);
+  sim::forward_kinematics(m, k, q0.data());
+  double lo = 1e9;
+  for (int g : layout.sphere_geoms) lo = std::min(lo, sim::geom_pose(m, k, g).p.z);
+  const double stand = robot::anymal_d_foot_radius - lo;
+  struct Case {
+    TerrainType type;
+    int level;
+  };
+  const Case cases[] = {{TerrainType::Flat, 0},      {TerrainType::StairsUp, 2},  {TerrainType::StairsUp, 3},
+                        {TerrainType::StairsDown, 2}, {TerrainType::StairsDown, 3}, {TerrainType::SlopeUp, 3},
+                        {TerrainType::SlopeDown, 3},  {TerrainType::Rough, 3}};
+  constexpr int kPosesPerCase = 400;
+  long total_contacts = 0, total_with = 0, total_without = 0;
+  for (const Case& cs : cases) {
+    terrain::GeneratorParams gp;
+    gp.half_size = 5.0;
+    std::mt19937_64 trng(5 + cs.level);
+    const Heightfield hf = terrain::generate(gp, cs.type, cs.level, trng);
+    const sim::CollisionWorkspace cw(m, layout, p, hf.res());
+    sim::FclWorkspace with(m, p, hf.res()), without(m, p, hf.res());
+    without.prefilter = false;
+    std::mt19937_64 rng(17 + int(cs.type) * 4 + cs.level);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const std::string what = std::string(terrain::terrain_type_name(cs.type)) + " level " + std::to_string(cs.level);
+    long contacts = 0;
+    for (int n = 0; n < kPosesPerCase; ++n) {
+      std::vector<double> q = q0;
+      q[0] = 3.5 * u(rng);
+      q[1] = 3.5 * u(rng);
+      q[2] = stand + double(hf.height(q[0], q[1])) + 0.06 * u(rng) - 0.02;
+      const double yaw = M_PI * u(rng), roll = 0.3 * u(rng), pitch = 0.3 * u(rng);
+      const double cy = std::cos(yaw / 2), sy = std::sin(yaw / 2), cr = std::cos(roll / 2), sr = std::sin(roll / 2);
+      const double cp = std::cos(pitch / 2), sp = std::sin(pitch / 2);
+      q[3] = cr * cp * cy + sr * sp * sy;
+      q[4] = sr * cp * cy - cr * sp * sy;
+      q[5] = cr * sp * cy + sr * cp * sy;
+      q[6] = cr * cp * sy - sr * sp * cy;
+      for (int i = 0; i < m.njnt; ++i) q[7 + i] += 0.6 * u(rng);
+      sim::forward_kinematics(m, k, q.data());
+      for (int g : cw.body_geoms) {
+        const Pose<double> X = sim::geom_pose(m, k, g);
+        Contact<double> a[sim::kMaxGeomContacts], b[sim::kMaxGeomContacts];
+        const int na = sim::fcl_geom_contacts(m, p, with, g, X, hf, true, a, sim::kMaxGeomContacts);
+        const int nb = sim::fcl_geom_contacts(m, p, without, g, X, hf, true, b, sim::kMaxGeomContacts);
+        ASSERT_EQ(na, nb) << what << " pose " << n << " geom " << m.geom_name[g];
+        for (int i = 0; i < na; ++i) {
+          const std::string at = what + " pose " + std::to_string(n) + " geom " + m.geom_name[g] + " contact " +
+                                 std::to_string(i);
+          EXPECT_LE(norm(a[i].p - b[i].p), 1e-12) << at;
+          EXPECT_LE(norm(a[i].n - b[i].n), 1e-12) << at;
+          EXPECT_NEAR(a[i].depth, b[i].depth, 1e-12) << at;
+          EXPECT_EQ(a[i].body, b[i].body) << at;
+          EXPECT_EQ(a[i].geom, b[i].geom) << at;
+        }
+        contacts += std::max(na, 0);
+      }
+    }
+    std::printf("%-22s contacts %6ld  FCL calls with the prefilter %6ld, without %6ld\n", what.c_str(), contacts,
+                with.narrow_calls, without.narrow_calls);
+    EXPECT_LE(with.narrow_calls, without.narrow_calls) << what;
+    total_contacts += contacts, total_with += with.narrow_calls, total_without += without.narrow_calls;
+  }
+  // the poses reach the ground, FCL is called, and the prefilter saves calls
+  EXPECT_GT(total_contacts, 1000);
+  EXPECT_GT(total_without, 1000);
+  EXPECT_LT(total_with, total_without);
 }
 
 TEST(FclPath, SortDeepestIsStable) {

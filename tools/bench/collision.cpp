@@ -1,14 +1,16 @@
 // Contact-path cost per env-step for ANYmal D near the ground (stand pose with random noise):
 //   herd_bench_collision --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Detect/<terrain>:        detect_contacts<double> (feet by the sphere fast path, bodies by FCL after the cull)
+// DetectNoPrefilter/<terrain>: Detect without the separation tests before FCL (FclWorkspace::prefilter)
 // DetectFloat/<terrain>:   the same stage in float (bodies still by FCL in double)
 // FclOnly/<terrain>:       detect_contacts_fcl, every primitive through the FCL path, culled
 // FclOnlyNoCull/<terrain>: every primitive through the FCL path, no cull
 // SphereFastPath/1, /0:    one foot, the fast path alone (rough level 3), block for max_margin / margin
 // SphereFcl:               one foot through the FCL path (its patch, FCL's point-triangle projection)
-// terrains: 0 = rough level 3, 1 = stairs_up level 2, 2 = flat. Counters: contacts and FCL calls
-// per step. The poses carry no velocity: the feet's margin is ContactParams::margin (the block is
-// sized for max_margin, as in the step). Report medians of CPU time.
+// terrains: 0 = rough level 3, 1 = stairs_up level 2, 2 = flat. Counters: contacts, body geoms
+// handed to FCL (fcl_calls) and fcl::collide + fcl::distance calls (fcl_narrow) per step. The poses
+// carry no velocity: the feet's margin is ContactParams::margin (the block is sized for max_margin,
+// as in the step). Report medians of CPU time.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -88,11 +90,13 @@ int active(const std::vector<sim::Contact<S>>& slots) {
   return n;
 }
 
-void BM_Detect(benchmark::State& state) {
+void detect(benchmark::State& state, bool prefilter) {
   Scene& s = scene(int(state.range(0)));
   sim::CollisionWorkspace ws(s.m, s.layout, s.p, s.hf.res());
+  ws.fcl->prefilter = prefilter;
   std::vector<sim::Contact<double>> slots(s.layout.nslot);
   long i = 0, contacts = 0, calls = 0;
+  const long narrow0 = ws.fcl->narrow_calls;
   for (auto _ : state) {
     sim::detect_contacts(s.m, s.layout, s.p, ws, s.kd[i % kPoses], s.hf, slots.data());
     benchmark::DoNotOptimize(slots.data());
@@ -102,7 +106,10 @@ void BM_Detect(benchmark::State& state) {
   }
   state.counters["contacts"] = benchmark::Counter(double(contacts) / double(i));
   state.counters["fcl_calls"] = benchmark::Counter(double(calls) / double(i));
+  state.counters["fcl_narrow"] = benchmark::Counter(double(ws.fcl->narrow_calls - narrow0) / double(i));
 }
+void BM_Detect(benchmark::State& state) { detect(state, true); }
+void BM_DetectNoPrefilter(benchmark::State& state) { detect(state, false); }
 
 void BM_DetectFloat(benchmark::State& state) {
   Scene& s = scene(int(state.range(0)));
@@ -165,6 +172,7 @@ void BM_SphereFcl(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Detect)->Arg(2)->Arg(0)->Arg(1);
+BENCHMARK(BM_DetectNoPrefilter)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_DetectFloat)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_FclOnly)->Arg(2)->Arg(0)->Arg(1);
 BENCHMARK(BM_FclOnlyNoCull)->Arg(2)->Arg(0)->Arg(1);
