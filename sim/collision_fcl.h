@@ -20,6 +20,13 @@
 //   contacts are kept when their normal is within 60 degrees of the face normal (EPA also
 //   separates sideways through prism walls) and dropped when the triangle is coplanar with one
 //   that gave feature contacts (that plane is covered exactly).
+//   The prefilter (FclWorkspace::prefilter) skips FCL where it cannot change the result: on
+//   triangles coplanar with a feature triangle (their contacts would be dropped), and where a
+//   separating axis proves the prism further from the shape than margin + 0.1 mm (the prism's
+//   wall normals, the box's face normals or the cylinder's axis, their cross products with the
+//   prism's edges, the cylinder's radial direction to the triangle; FCL would find no contact
+//   within the margin). Same contacts (tested on ANYmal D poses over every terrain), 5-10x fewer
+//   FCL calls.
 //   Why not FCL's contacts alone (measured by the flat and slope tests): per triangle or prism
 //   FCL returns the minimal translation separating the shape from that one piece, which near the
 //   rim of the contact patch leaves sideways through the piece's edge: a box corner 10 mm into a
