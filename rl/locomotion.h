@@ -45,10 +45,7 @@ struct RewardWeights {
   // the initial std 1.0 it was -0.6 to -1.1 per second of episode against +0.005 to +0.06 of tracking
   // over iterations 5-10 (1024 envs) and the summed reward fell with every step lived; 0.01 here.
   double action_rate = 0.01;         // -|a_t - a_{t-1}|^2 (IsaacLab's action_rate_l2)
-  // the paper's 0.001 makes kneeling free: at 0.001 the policy of iteration 150 (1024 envs) rested
-  // its base at 0.33 m on thighs/shanks (1.1 bodies in contact on average, -0.001 per second of
-  // episode against -0.12 of torque it saved) and never walked; legged_gym / IsaacLab use 1.0.
-  double collisions = 1.0;           // -(thigh and shank bodies in contact) (IsaacLab's undesired_contacts)
+  double collisions = 0.001;         // -(thigh and shank bodies in contact)
   double feet_air_time = 2.0;        // sum over touchdowns of (t_air - air_time_target)
 };
 

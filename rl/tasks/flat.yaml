@@ -19,8 +19,7 @@ env:
   # |qddot|^2 (rad/s^2): at 0.001 it alone was -25 per second of episode against +0.01 of tracking
   # (iteration 1, 4096 envs) and episodes got shorter; the action rate takes their 0.01 instead of
   # 0.25 (at 0.25: -0.6 to -1.1 per second against +0.005 to +0.06 of tracking, iterations 5-10,
-  # 1024 envs); and the thigh/shank contacts take their 1.0 instead of 0.001 (at 0.001 the policy
-  # learnt to kneel on them, base at 0.33 m, and stood still). See rl/locomotion.h (RewardWeights).
+  # 1024 envs). See rl/locomotion.h (RewardWeights).
   rewards:
     track_lin_vel_xy_exp: 1.0
     track_ang_vel_z_exp: 0.5
@@ -30,7 +29,7 @@ env:
     dof_vel_l2: 0.001
     dof_torques_l2: 0.00002
     action_rate_l2: 0.01
-    undesired_contacts: 1.0
+    undesired_contacts: 0.001
     feet_air_time: 2.0
 
 tasks:

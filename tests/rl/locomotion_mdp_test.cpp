@@ -129,7 +129,7 @@ TEST(LocomotionMdp, PenaltyTerms) {
   EXPECT_DOUBLE_EQ(r[rl::kJointVel], -0.001 * 4.0 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kJointTorque], -0.00002 * 2500.0 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kActionRate], -0.01 * (0.25 + 1.0) * dt);
-  EXPECT_DOUBLE_EQ(r[rl::kCollisions], -1.0 * 3 * dt);
+  EXPECT_DOUBLE_EQ(r[rl::kCollisions], -0.001 * 3 * dt);
   EXPECT_DOUBLE_EQ(r[rl::kFeetAirTime], 0.0);
   // weights come from the config
   c.rewards.lin_vel_z = 1.0;
