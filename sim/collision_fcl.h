@@ -20,6 +20,13 @@
 //   contacts are kept when their normal is within 60 degrees of the face normal (EPA also
 //   separates sideways through prism walls) and dropped when the triangle is coplanar with one
 //   that gave feature contacts (that plane is covered exactly).
+//   The prefilter (FclWorkspace::prefilter) skips FCL where it cannot change the result: on
+//   triangles coplanar with a feature triangle (their contacts would be dropped), and where a
+//   separating axis proves the prism further from the shape than margin + 0.1 mm (the prism's
+//   wall normals, the box's face normals or the cylinder's axis, their cross products with the
+//   prism's edges, the cylinder's radial direction to the triangle; FCL would find no contact
+//   within the margin). Same contacts (tested on ANYmal D poses over every terrain), 5-10x fewer
+//   FCL calls.
 //   Why not FCL's contacts alone (measured by the flat and slope tests): per triangle or prism
 //   FCL returns the minimal translation separating the shape from that one piece, which near the
 //   rim of the contact patch leaves sideways through the piece's edge: a box corner 10 mm into a
@@ -74,6 +81,8 @@ struct FclWorkspace {
   std::vector<Contact<double>> cand;          // candidates of one geom (9 max triangles + 1)
   std::vector<Contact<double>> fallback;      // EPA contacts of one geom (max triangles)
   std::vector<int> fallback_tri;              // their triangles
+  std::vector<int> pending_tri;               // triangles for FCL of one geom (max triangles)
+  std::vector<double> pending_deepest;        // their shape support's depth under the plane
   std::vector<char> tri_features;             // triangle gave feature-point contacts
   std::vector<Contact<double>> found;         // merged contacts of one detection call
   std::vector<char> keep_flag;                // scratch of keep_body_slots (found.size())
@@ -83,6 +92,11 @@ struct FclWorkspace {
   fcl::CollisionResultd cres;
   fcl::DistanceRequestd dreq;
   fcl::DistanceResultd dres;
+  // the separation tests before each FCL call (false: every candidate prism goes to FCL, the
+  // tests' reference; the contacts are the same)
+  bool prefilter = true;
+  long narrow_calls = 0;  // fcl::collide + fcl::distance calls so far (counted, never reset here)
+  long narrow_skipped = 0;  // prisms the separation tests proved apart (FCL not called)
 };
 
 // FCL contacts of geom g at pose X (world <- geom) against hf, merged (rule above), deepest first;
