@@ -320,8 +320,10 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
     Contact<S>* out = slots + layout.sphere_slot(s);
     sphere_heightfield_contacts(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), sphere_margin(m, p, k, g),
                                 layout.sphere_contacts, out);
+    // the first slot always names its body; a further slot only while it touches (the solver
+    // skips bodiless slots: no rows for an absent second face)
     for (int j = 0; j < layout.sphere_contacts; ++j) {
-      out[j].body = m.geom_body[g];
+      out[j].body = j == 0 || out[j].active ? m.geom_body[g] : -1;
       out[j].geom = g;
     }
   }

@@ -49,8 +49,10 @@ LaneCollisionWorkspace::LaneCollisionWorkspace(const Model& m, const ContactLayo
     Contact<Lane>* out = slots + layout.sphere_slot(s);
     sphere_heightfield_contacts_lanes(fields, cw.sphere_cells[s], X.p, Lane(m.geom_size[g][0]),
                                       sphere_margin(m, p, k, g), layout.sphere_contacts, out);
+    // as the scalar path: a further slot names its body only in the lanes where it touches
     for (int j = 0; j < layout.sphere_contacts; ++j) {
       out[j].body = LaneInt(m.geom_body[g]);
+      if (j > 0) where(!LaneInt::V::mask_type(out[j].active.m), out[j].body.v) = -1;
       out[j].geom = LaneInt(g);
     }
   }
