@@ -15,27 +15,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/herd_run.h"
+
 namespace {
 
-struct HerdRun {
-  int status;
-  std::string out;  // stdout (stderr too when merged)
-};
-
-HerdRun herd(const std::string& args, bool merge_stderr = true) {
-  const char* bin = std::getenv("HERD_BIN");
-  EXPECT_NE(bin, nullptr) << "HERD_BIN is not set";
-  HerdRun r{-1, ""};
-  if (!bin) return r;
-  std::string cmd = std::string("'") + bin + "' " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test_support::HerdRun;
+using test_support::herd;
 
 std::string temp_path(const char* stem) {
   return std::string("/tmp/") + stem + "_" + std::to_string(getpid()) + ".json";

@@ -8,32 +8,12 @@
 #include <string>
 
 #include "terrain/png.h"
+#include "tests/support/herd_run.h"
 
 namespace {
 
-struct HerdRun {
-  int status;
-  std::string out;  // stdout and stderr
-};
-
-HerdRun herd(const std::string& args) {
-  const char* bin = std::getenv("HERD_BIN");
-  EXPECT_NE(bin, nullptr) << "HERD_BIN is not set";
-  HerdRun r{-1, ""};
-  if (!bin) return r;
-  std::string cmd = "'";
-  cmd += bin;
-  cmd += "' ";
-  cmd += args;
-  cmd += " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using test_support::HerdRun;
+using test_support::herd;
 
 }  // namespace
 

@@ -7,25 +7,14 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/support/herd_run.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const char* bin = std::getenv("HERD_BIN");
-  if (!bin) return {-1, "HERD_BIN is not set"};
-  const std::string cmd = std::string(bin) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  return {pclose(p), out};
-}
+using Result = test_support::HerdRun;
+Result run(const std::string& args) { return test_support::herd(args); }
 
 TEST(CmdTrain, FlatTaskEndToEnd) {
   const std::string logs = testing::TempDir() + "/herd_cmd_train_logs";
