@@ -287,8 +287,10 @@ TEST(DetectContacts, AnymalOnItsBackTouchesWithTheBase) {
   EXPECT_NEAR(slots[a.layout.sphere_slots].depth, 0.005, 1e-6);
 }
 
-// float runs the same stage to ~1e-5 of double: ANYmal near rough ground, noisy joint angles
-TEST(DetectContacts, FloatAgreesWithDouble) {
+// ANYmal near rough ground (level 3) with noisy joint angles, 2000 poses: detection in double and in
+// float on the same pose, fn(a, trial, double slots, float slots) per pose
+template <class F>
+void rough_poses_double_and_float(F&& fn) {
   Anymal a;
   const Heightfield hf = field(TerrainType::Rough, 3);
   sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
@@ -299,7 +301,6 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double z0 = 1.0 - (a.lowest_foot(1.0) - kR);
-  int compared = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<double> q = a.q;
     q[0] = 3.0 * u(rng);
@@ -311,6 +312,15 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
     sim::forward_kinematics(a.m, kf, qf.data());
     sim::detect_contacts(a.m, a.layout, a.p, ws, kd, hf, sd.data());
     sim::detect_contacts(a.m, a.layout, a.p, ws, kf, hf, sf.data());
+    fn(a, trial, sd, sf);
+  }
+}
+
+// float runs the same stage to ~1e-5 of double: ANYmal near rough ground, noisy joint angles
+TEST(DetectContacts, FloatAgreesWithDouble) {
+  int compared = 0;
+  rough_poses_double_and_float([&](const Anymal& a, int trial, const std::vector<Contact<double>>& sd,
+                                   const std::vector<Contact<float>>& sf) {
     for (int f = 0; f < 4; ++f) {
       const int s = a.layout.sphere_slot(f);  // the first slots (the second: SecondSlotFloatAgreesWithDouble)
       // away from the activation threshold both must agree on activity
@@ -323,7 +333,7 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
       EXPECT_LT(dist3({sf[s].p.x, sf[s].p.y, sf[s].p.z}, sd[s].p), 2e-5) << trial << " slot " << s;
       EXPECT_LT(dist3({sf[s].n.x, sf[s].n.y, sf[s].n.z}, sd[s].n), 1e-3) << trial << " slot " << s;
     }
-  }
+  });
   EXPECT_GT(compared, 3000);
 }
 
@@ -332,28 +342,9 @@ TEST(DetectContacts, FloatAgreesWithDouble) {
 // 1e-5 m above the first face) or the first slot's choice between two equally close faces flip
 // (a discontinuity of the rule, not an error of either path)
 TEST(DetectContacts, SecondSlotFloatAgreesWithDouble) {
-  Anymal a;
-  const Heightfield hf = field(TerrainType::Rough, 3);
-  sim::CollisionWorkspace ws(a.m, a.layout, a.p, hf.res());
-  sim::Kinematics<double> kd(a.m);
-  sim::Kinematics<float> kf(a.m);
-  std::vector<Contact<double>> sd(a.layout.nslot);
-  std::vector<Contact<float>> sf(a.layout.nslot);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double z0 = 1.0 - (a.lowest_foot(1.0) - kR);
   int both = 0, differ = 0, active = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
-    std::vector<double> q = a.q;
-    q[0] = 3.0 * u(rng);
-    q[1] = 3.0 * u(rng);
-    q[2] = z0 + double(hf.height(q[0], q[1])) + 0.03 * u(rng);
-    for (int i = 0; i < a.m.njnt; ++i) q[7 + i] += 0.2 * u(rng);
-    std::vector<float> qf(q.begin(), q.end());
-    sim::forward_kinematics(a.m, kd, q.data());
-    sim::forward_kinematics(a.m, kf, qf.data());
-    sim::detect_contacts(a.m, a.layout, a.p, ws, kd, hf, sd.data());
-    sim::detect_contacts(a.m, a.layout, a.p, ws, kf, hf, sf.data());
+  rough_poses_double_and_float([&](const Anymal& a, int trial, const std::vector<Contact<double>>& sd,
+                                   const std::vector<Contact<float>>& sf) {
     for (int f = 0; f < 4; ++f) {
       const int s = a.layout.sphere_slot(f, 1);
       active += sd[s].active;
@@ -368,7 +359,7 @@ TEST(DetectContacts, SecondSlotFloatAgreesWithDouble) {
       EXPECT_LT(dist3({sf[s].p.x, sf[s].p.y, sf[s].p.z}, sd[s].p), 2e-5) << trial << " slot " << s;
       EXPECT_LT(dist3({sf[s].n.x, sf[s].n.y, sf[s].n.z}, sd[s].n), 1e-3) << trial << " slot " << s;
     }
-  }
+  });
   // measured (17:20 UTC): 631 active, 620 compared, 10 differ in activity
   std::printf("second slots: %d active (double), %d compared, %d differ in activity\n", active, both, differ);
   EXPECT_GT(both, 500);
