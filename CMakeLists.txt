@@ -2,7 +2,22 @@ cmake_minimum_required(VERSION 3.25)
 project(herd VERSION 0.1.0 LANGUAGES C CXX)
 
 # build options in the spirit of Box2D and Jolt
-set(HERD_SIMD "avx512" CACHE STRING "SIMD level of the lane type: avx512 | avx2 | off")
+# the default SIMD level is the building machine's: what the compiler's -march=native enables
+# (a binary built for AVX-512 stops with "Illegal instruction" on an AVX2-only CPU)
+if(NOT DEFINED CACHE{HERD_SIMD})
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -dM -E -x c++ /dev/null
+                  OUTPUT_VARIABLE herd_native_macros ERROR_QUIET RESULT_VARIABLE herd_native_rc)
+  set(herd_simd_default "off")
+  if(herd_native_rc EQUAL 0 AND herd_native_macros MATCHES "__AVX512F__" AND herd_native_macros MATCHES "__AVX512DQ__"
+     AND herd_native_macros MATCHES "__AVX512VL__" AND herd_native_macros MATCHES "__AVX512BW__")
+    set(herd_simd_default "avx512")
+  elseif(herd_native_rc EQUAL 0 AND herd_native_macros MATCHES "__AVX2__" AND herd_native_macros MATCHES "__FMA__"
+         AND herd_native_macros MATCHES "__BMI2__")
+    set(herd_simd_default "avx2")
+  endif()
+  message(STATUS "HERD_SIMD: ${herd_simd_default} (this machine's; -DHERD_SIMD=avx512|avx2|off overrides)")
+endif()
+set(HERD_SIMD "${herd_simd_default}" CACHE STRING "SIMD level of the lane type: avx512 | avx2 | off")
 set_property(CACHE HERD_SIMD PROPERTY STRINGS avx512 avx2 off)
 option(HERD_WERROR "Treat warnings as errors" OFF)
 option(HERD_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
