@@ -1,6 +1,7 @@
 // The batched locomotion task: per-env resets, the policy step, observations, the saved state.
 #include "rl/locomotion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -40,6 +41,7 @@ struct EnvBook {
   double last_action[12] = {};
   double last_joint_vel[12] = {};
   double sums[kNumRewardTerms] = {};
+  FeetAirTimeFiltered feet;  // legged_gym's air time (air_time_mode policy_step)
   EnvRng rng;
 };
 
@@ -109,6 +111,7 @@ struct LocomotionImpl {
     std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
     std::fill(std::begin(b.last_joint_vel), std::end(b.last_joint_vel), 0.0);
     std::fill(std::begin(b.sums), std::end(b.sums), 0.0);
+    b.feet = FeetAirTimeFiltered{};
     // spawn: uniform in the terrain's spawn square, base at spawn height above the surface
     const double half = terrain->spawn_half_extent(info.terrain);
     const double x = b.rng.uniform(-half, half), y = b.rng.uniform(-half, half);
@@ -159,6 +162,7 @@ struct LocomotionImpl {
     in.command = {b.command[0], b.command[1], b.command[2]};
     in.lin_vel_b = rotate_to_base(quat, {v[0], v[1], v[2]});
     in.ang_vel_b = {v[3], v[4], v[5]};
+    in.gravity_b = rotate_to_base(quat, {0.0, 0.0, -1.0});
     const float* tau = phys.joint_torque(e);
     for (int j = 0; j < 12; ++j) {
       in.joint_vel[j] = v[6 + j];
@@ -168,7 +172,10 @@ struct LocomotionImpl {
       in.last_action[j] = b.last_action[j];
     }
     in.collisions = phys.collisions(e);
-    in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;
+    if (cfg.air_time_mode == "policy_step")
+      in.air_time_sum = b.feet.update(phys.foot_contact(e), float(dt()), cfg.air_time_target);
+    else
+      in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;
     std::array<double, kNumRewardTerms> r;
     reward_terms(cfg, in, dt(), r);
     double total = 0;
@@ -177,7 +184,7 @@ struct LocomotionImpl {
     // a state that is not finite ends the episode as a fall (reported through the trace)
     const bool finite = std::isfinite(total) && std::isfinite(q[2]);
     const bool terminated = phys.base_force(e) > cfg.base_contact_threshold || !finite;
-    rew[e] = float(finite ? total : 0.0);
+    rew[e] = float(finite ? (cfg.only_positive_rewards ? std::max(total, 0.0) : total) : 0.0);
     term[e] = terminated;
     timeout[e] = !terminated && b.length >= max_len();
     done[e] = terminated || timeout[e];
@@ -240,6 +247,15 @@ void Locomotion::reset() {
   I.finished.clear();
 }
 
+void Locomotion::randomize_episode_lengths() {
+  LocomotionImpl& I = *impl_;
+  for (EnvBook& b : I.book) {
+    const int k = std::min(I.max_len() - 1, int(b.rng.uniform() * I.max_len()));
+    b.push_next += k - b.length;
+    b.length = k;
+  }
+}
+
 void Locomotion::step(const float* actions) {
   LocomotionImpl& I = *impl_;
   // q* = q_default + action_scale a, then one physics step of every env
@@ -281,7 +297,7 @@ void Locomotion::step(const float* actions) {
 
 std::string Locomotion::save_state() const {
   const LocomotionImpl& I = *impl_;
-  std::string out = "HERDLOCO2";
+  std::string out = "HERDLOCO3";
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
   const int32_t hdr[2] = {I.n, I.nobs};
   put(hdr, sizeof hdr);
@@ -301,7 +317,7 @@ void Locomotion::load_state(const std::string& blob) {
   };
   char magic[9];
   get(magic, 9);
-  if (std::memcmp(magic, "HERDLOCO2", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
+  if (std::memcmp(magic, "HERDLOCO3", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
   int32_t hdr[2];
   get(hdr, sizeof hdr);
   if (hdr[0] != I.n || hdr[1] != I.nobs)

@@ -47,11 +47,14 @@ struct RewardWeights {
   double action_rate = 0.01;         // -|a_t - a_{t-1}|^2 (IsaacLab's action_rate_l2)
   double collisions = 0.001;         // -(thigh and shank bodies in contact)
   double feet_air_time = 2.0;        // sum over touchdowns of (t_air - air_time_target)
+  // not in the paper's table: legged_gym's ANYmal flat "orientation" (-5) / IsaacLab's
+  // flat_orientation_l2; 0 (off) by default
+  double flat_orientation = 0.0;     // -|g_xy|^2 (projected gravity in the base frame)
 };
 
 enum RewardTerm {
   kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate,
-  kCollisions, kFeetAirTime, kNumRewardTerms
+  kCollisions, kFeetAirTime, kFlatOrientation, kNumRewardTerms
 };
 // the config key and log name of a term (IsaacLab's spelling where it has the term)
 const char* reward_term_name(int term);
@@ -84,7 +87,16 @@ struct LocomotionConfig {
   double foot_contact_threshold = 1.0;  // N: a foot is in contact above it (air time)
   double air_time_target = 0.5;         // s, the air-time reward's offset
   double air_time_min_command = 0.1;    // m/s: the air-time reward is 0 below this |v*_xy| (IsaacLab)
+  // how touchdowns are counted for the air-time reward: "policy_step" (legged_gym, the code base of
+  // the paper's reward table: foot contact read once per policy step, OR-ed with the previous step's,
+  // so lifts of one policy step do not count) or "physics_step" (IsaacLab's ContactSensor: every
+  // physics step, every touchdown). With the paper's weight 2 the physics-rate count turns the feet's
+  // micro-lifts under action noise into the largest penalty (-0.5 per second, 4096 envs, it. 40-60)
+  std::string air_time_mode = "policy_step";
   bool random_yaw = true;             // spawn yaw uniform in [-pi, pi)
+  // legged_gym's only_positive_rewards: the step's summed reward is clipped at 0 (the per-term
+  // episode sums are kept unclipped); off by default (the paper does not say)
+  bool only_positive_rewards = false;
   // the stepper behind rl::Physics: "engine" (sim::Engine, SIMD lanes, one lane = one env) or
   // "scalar" (sim::step<float> per env, the reference the engine equals bit for bit)
   std::string physics = "engine";
@@ -137,7 +149,7 @@ void add_observation_noise(const LocomotionConfig& c, float* obs, Uniform&& unif
 // one env's quantities of a policy step for the rewards
 struct RewardInput {
   std::array<double, 3> command{};             // v*_x, v*_y, w*_z
-  std::array<double, 3> lin_vel_b{}, ang_vel_b{};
+  std::array<double, 3> lin_vel_b{}, ang_vel_b{}, gravity_b{};
   std::array<double, 12> joint_acc{}, joint_vel{}, joint_torque{}, action{}, last_action{};
   int collisions = 0;                          // thigh/shank bodies in contact
   double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
@@ -157,6 +169,16 @@ struct FeetAirTime {
   std::array<float, 4> touchdown_air{};  // s: summed air time of those touchdowns (the touchdown step counts as air)
   void update(const std::array<bool, 4>& in_contact, float dt);
   void clear_touchdowns() { touchdowns = {}, touchdown_air = {}; }
+};
+
+// legged_gym's feet air time (legged_robot.py _reward_feet_air_time), once per policy step:
+//   filt = contact | last_contact; first = (air > 0) & filt; air += dt;
+//   reward sum = sum_f (air_f - target) first_f;  air *= !filt
+struct FeetAirTimeFiltered {
+  std::array<float, 4> air{};
+  std::array<uint8_t, 4> last_contact{};
+  // returns the step's sum over first contacts of (air - target)
+  double update(const std::array<bool, 4>& contact, float dt, double target);
 };
 
 // world <- base rotation of a quaternion (w, x, y, z) applied transposed: R^T x
@@ -201,6 +223,10 @@ class Locomotion {
 
   // every env: a new task, a reset, its observation
   void reset();
+  // rsl_rl's init_at_random_ep_len: every env's episode step counter uniform in [0, max length)
+  // (from its own stream), so the first time-outs spread over an episode's length; pushes stay due
+  // at their interval from now
+  void randomize_episode_lengths();
   // one policy step with actions (12 x N, column-major: env n at actions + 12 n)
   void step(const float* actions);
 

@@ -12,7 +12,8 @@ const char* reward_term_name(int term) {
   static const char* names[kNumRewardTerms] = {"track_lin_vel_xy_exp", "track_ang_vel_z_exp", "lin_vel_z_l2",
                                                "ang_vel_xy_l2",        "dof_acc_l2",          "dof_vel_l2",
                                                "dof_torques_l2",
-                                               "action_rate_l2",       "undesired_contacts",  "feet_air_time"};
+                                               "action_rate_l2",       "undesired_contacts",  "feet_air_time",
+                                               "flat_orientation_l2"};
   if (term < 0 || term >= kNumRewardTerms) throw std::out_of_range("reward term " + std::to_string(term));
   return names[term];
 }
@@ -39,11 +40,13 @@ void validate(const LocomotionConfig& c) {
   require(std::isfinite(c.foot_contact_threshold) && c.foot_contact_threshold >= 0, "foot_contact_threshold",
           c.foot_contact_threshold, "must be >= 0");
   require(std::isfinite(c.air_time_target), "air_time_target", c.air_time_target, "must be finite");
+  if (c.air_time_mode != "policy_step" && c.air_time_mode != "physics_step")
+    throw std::invalid_argument("env.air_time_mode = '" + c.air_time_mode + "': must be 'policy_step' or 'physics_step'");
   if (c.physics != "engine" && c.physics != "scalar")
     throw std::invalid_argument("env.physics = '" + c.physics + "': must be 'engine' or 'scalar'");
   const RewardWeights& w = c.rewards;
   for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_acc, w.joint_vel, w.joint_torque,
-                   w.action_rate, w.collisions, w.feet_air_time})
+                   w.action_rate, w.collisions, w.feet_air_time, w.flat_orientation})
     require(std::isfinite(x), "rewards.<weight>", x, "every weight must be finite");
   const ObsNoise& n = c.noise;
   for (double x : {n.lin_vel, n.ang_vel, n.gravity, n.joint_pos, n.joint_vel, n.height})
@@ -107,6 +110,7 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kActionRate] = -w.action_rate * rate;
   out[kCollisions] = -w.collisions * in.collisions;
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
+  out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
   for (double& x : out) x *= dt;
 }
 
@@ -117,6 +121,19 @@ void FeetAirTime::update(const std::array<bool, 4>& in_contact, float dt) {
     air[f] = in_contact[f] ? 0.0f : air[f] + dt;
     contact[f] = in_contact[f];
   }
+}
+
+double FeetAirTimeFiltered::update(const std::array<bool, 4>& contact, float dt, double target) {
+  double sum = 0.0;
+  for (int f = 0; f < 4; ++f) {
+    const bool filt = contact[f] || last_contact[f];
+    last_contact[f] = contact[f];
+    const bool first = air[f] > 0.0f && filt;
+    air[f] += dt;
+    if (first) sum += double(air[f]) - target;
+    if (filt) air[f] = 0.0f;
+  }
+  return sum;
 }
 
 std::array<double, 3> rotate_to_base(const double* q, const std::array<double, 3>& x) {

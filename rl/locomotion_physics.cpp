@@ -281,4 +281,12 @@ void Physics::load(const std::string& blob, size_t& at) {
   }
 }
 
+std::array<bool, 4> Physics::foot_contact(int e) const {
+  std::array<bool, 4> c{};
+  if (!impl_->eng) return impl_->out[e].feet.contact;
+  const uint8_t* k = impl_->eng->foot_contact(e);
+  for (int f = 0; f < 4; ++f) c[f] = k[f] != 0;
+  return c;
+}
+
 }  // namespace rl

@@ -53,6 +53,7 @@ class Physics {
   int collisions(int e) const;             // thigh/shank bodies with a contact force above the threshold
   int touchdowns(int e) const;             // feet that touched down during the step
   float touchdown_air(int e) const;        // s: the summed air time those touchdowns ended
+  std::array<bool, 4> foot_contact(int e) const;  // LF, RF, LH, RH in contact at the last physics step
 
   // appends every env's physics state; load reads it back at `at` (advances it), throwing
   // std::runtime_error on a truncated blob or a non-finite value

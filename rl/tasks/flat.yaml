@@ -31,6 +31,11 @@ env:
     action_rate_l2: 0.01
     undesired_contacts: 0.001
     feet_air_time: 2.0
+    # legged_gym's ANYmal flat "orientation" term, not in the paper's table
+    flat_orientation_l2: 5.0
+  # legged_gym's only_positive_rewards (the default of the code base the paper's table comes from):
+  # the step's summed reward is clipped at 0, so early episodes do not learn to end themselves
+  only_positive_rewards: true
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}
@@ -44,3 +49,7 @@ curriculum:
 ppo:
   actor_hidden: [128, 128, 128]
   critic_hidden: [128, 128, 128]
+  # rsl_rl's EmpiricalNormalization: the raw joint velocities (noise +-1.5 rad/s, no scale, as
+  # IsaacLab) otherwise dominate the first layer's input
+  empirical_normalization: true
+  num_threads: 2

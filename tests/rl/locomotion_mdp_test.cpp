@@ -137,6 +137,21 @@ TEST(LocomotionMdp, PenaltyTerms) {
   EXPECT_DOUBLE_EQ(r[rl::kLinVelZ], -0.25 * dt);
 }
 
+TEST(LocomotionMdp, FlatOrientationIsOffByDefaultAndPenalizesTilt) {
+  rl::LocomotionConfig c;
+  rl::RewardInput in = zero_input();
+  in.gravity_b = {0.3, -0.4, -0.866};  // tilted: |g_xy|^2 = 0.25
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFlatOrientation], 0.0);  // not in the paper's table
+  c.rewards.flat_orientation = 5.0;                // legged_gym's ANYmal flat weight
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFlatOrientation], -5.0 * 0.25 * 0.02);
+  in.gravity_b = {0.0, 0.0, -1.0};  // upright: no penalty
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFlatOrientation], 0.0);
+}
+
 TEST(LocomotionMdp, AirTimeRewardOnTouchdownOnlyWhenMoving) {
   rl::LocomotionConfig c;
   rl::RewardInput in = zero_input();
@@ -173,6 +188,32 @@ TEST(LocomotionMdp, FeetAirTimeCountsTheSwingAtTouchdown) {
   EXPECT_EQ(ft.touchdowns[1] + ft.touchdowns[2], 2);
   EXPECT_NEAR(ft.touchdown_air[1], 2 * dt, 1e-7);
   EXPECT_NEAR(ft.touchdown_air[2], 2 * dt, 1e-7);
+}
+
+TEST(LocomotionMdp, FilteredAirTimeIgnoresOneStepLiftsAndCountsSwings) {
+  // legged_gym's count, once per policy step (dt 0.02): foot 0 lifts for one step (filtered out by the
+  // OR with the previous contact), foot 1 swings for 10 steps, feet 2 and 3 stay down
+  rl::FeetAirTimeFiltered f;
+  const float dt = 0.02f;
+  double total = 0.0;
+  int counted = 0;
+  auto step = [&](bool c0, bool c1) {
+    const double r = f.update({c0, c1, true, true}, dt, 0.5);
+    if (r != 0.0) counted += 1, total += r;
+  };
+  step(true, true);
+  step(false, true);  // foot 0 up one step
+  step(true, true);
+  EXPECT_EQ(counted, 0);
+  EXPECT_EQ(f.air[0], 0.0f);
+  for (int k = 0; k < 10; ++k) step(true, false);  // foot 1: the first step still reads the old contact
+  step(true, true);                                // touchdown
+  ASSERT_EQ(counted, 1);
+  // air accumulates over the 9 filtered-free steps in the air plus the touchdown step: 10 dt
+  EXPECT_NEAR(total, 10 * 0.02 - 0.5, 1e-6);
+  EXPECT_EQ(f.air[1], 0.0f);
+  step(true, true);
+  EXPECT_EQ(counted, 1);  // standing: nothing more
 }
 
 TEST(LocomotionMdp, RotateToBase) {

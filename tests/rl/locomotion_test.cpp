@@ -135,6 +135,39 @@ TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
   }
 }
 
+TEST(Locomotion, OnlyPositiveRewardsClipsTheStepRewardNotTheEpisodeSums) {
+  // a penalty-only task (no tracking weights) under a shaking policy: every step's summed reward is
+  // < 0 without the clip and exactly 0 with it, while the per-term episode sums stay the same
+  auto run = [](bool clip, std::vector<float>& rewards, std::vector<double>& sums) {
+    rl::LocomotionConfig c = quiet_config();
+    c.rewards.track_lin_vel_xy = c.rewards.track_ang_vel_z = 0.0;
+    c.episode_length_s = 0.5;  // 25 policy steps: the time-out reports the episode sums
+    c.only_positive_rewards = clip;
+    Tasks src({task(1.0, 1.0)});
+    rl::Locomotion env(c, world().model, world().terrain, 4, 3, src, 1);
+    env.reset();
+    for (int k = 0; k < 25; ++k) {
+      std::vector<float> a(12 * 4);
+      for (size_t i = 0; i < a.size(); ++i) a[i] = 0.4f * std::sin(1.3f * float(i) + 2.0f * float(k));
+      env.step(a.data());
+      for (int e = 0; e < 4; ++e) rewards.push_back(env.rewards()[e]);
+      for (const rl::EpisodeRecord& r : env.finished())
+        for (double x : r.terms) sums.push_back(x);
+    }
+  };
+  std::vector<float> raw, clipped;
+  std::vector<double> raw_sums, clipped_sums;
+  run(false, raw, raw_sums);
+  run(true, clipped, clipped_sums);
+  ASSERT_EQ(raw.size(), clipped.size());
+  for (size_t i = 0; i < raw.size(); ++i) {
+    EXPECT_LT(raw[i], 0.0f) << i;
+    EXPECT_EQ(clipped[i], 0.0f) << i;
+  }
+  ASSERT_EQ(raw_sums.size(), size_t(4 * rl::kNumRewardTerms));
+  EXPECT_EQ(raw_sums, clipped_sums);
+}
+
 std::vector<float> actions(int n, int k) {
   std::vector<float> a(12 * n);
   for (size_t i = 0; i < a.size(); ++i) a[i] = 0.3f * std::sin(0.7f * float(i) + 0.4f * float(k));

@@ -58,7 +58,9 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("foot_contact_threshold", c.foot_contact_threshold);
   v.field("air_time_target", c.air_time_target);
   v.field("air_time_min_command", c.air_time_min_command);
+  v.field("air_time_mode", c.air_time_mode);
   v.field("random_yaw", c.random_yaw);
+  v.field("only_positive_rewards", c.only_positive_rewards);
   v.field("physics", c.physics);
   v.section("rewards", [&] {
     rl::RewardWeights& w = c.rewards;
@@ -72,6 +74,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
     v.field(rl::reward_term_name(rl::kActionRate), w.action_rate);
     v.field(rl::reward_term_name(rl::kCollisions), w.collisions);
     v.field(rl::reward_term_name(rl::kFeetAirTime), w.feet_air_time);
+    v.field(rl::reward_term_name(rl::kFlatOrientation), w.flat_orientation);
   });
   v.section("noise", [&] {
     rl::ObsNoise& n = c.noise;
@@ -149,6 +152,7 @@ void visit(V& v, TrainConfig& c) {
   v.field("max_iterations", c.max_iterations);
   v.field("save_interval", c.save_interval);
   v.field("num_threads", c.num_threads);
+  v.field("init_at_random_ep_len", c.init_at_random_ep_len);
   v.section("env", [&] { visit(v, c.env); });
   v.section("tasks", [&] {
     v.section("vx", [&] { visit(v, c.tasks.vx); });

@@ -94,6 +94,7 @@ StageLog::StageLog(const curriculum::TaskSpace& space, int num_envs, int episode
     : num_tasks_(space.num_tasks()),
       episode_length_(episode_length),
       trackers_(num_envs),
+      partial_(num_envs, 0),
       count_(num_tasks_, 0),
       reward_(num_tasks_, 0.0),
       epte_vx_(num_tasks_, 0.0),
@@ -101,13 +102,16 @@ StageLog::StageLog(const curriculum::TaskSpace& space, int num_envs, int episode
       alive_(num_tasks_, 0.0),
       status_(num_tasks_, -1) {}
 
-void StageLog::start(int env, int task) { trackers_.at(env).reset(task); }
+void StageLog::start(int env, int task, bool partial) {
+  trackers_.at(env).reset(task);
+  partial_.at(env) = partial;
+}
 
 void StageLog::step(int env, const rl::StepTrace& t, double reward) {
   curriculum::EpisodeTracker& tr = trackers_.at(env);
   // the terminating step is not alive (curriculum/metrics.h: k_f steps are fed)
   if (!t.terminated) tr.add_step(t.command[0], t.lin_vel_b[0], t.command[2], t.ang_vel_b[2], reward);
-  if (!t.done) return;
+  if (!t.done || partial_[env]) return;
   const curriculum::EpisodeResult r = tr.finish(episode_length_);
   count_[r.task] += 1;
   reward_[r.task] += r.reward;
@@ -191,6 +195,7 @@ std::string StageLog::save_state() const {
   put_vec(out, status_);
   const std::vector<double> last = {success_rate_, double(last_episodes_)};
   put_vec(out, last);
+  put_vec(out, partial_);  // since init_at_random_ep_len; an older blob ends before it
   return out;
 }
 
@@ -207,6 +212,7 @@ void StageLog::load_state(const std::string& blob) {
   auto alive = get_vec<double>(blob, at, N, "stage log: alive step sums");
   auto status = get_vec<int8_t>(blob, at, N, "stage log: task statuses");
   const auto last = get_vec<double>(blob, at, 2, "stage log: last stage");
+  auto partial = at < blob.size() ? get_vec<int8_t>(blob, at, E, "stage log: partial episodes") : std::vector<int8_t>(E, 0);
   if (at != blob.size()) throw std::runtime_error("stage log: unexpected bytes at the end");
   for (const auto* v : {&reward, &vx, &wz, &alive}) check_finite(*v, "stage log: a sum");
   for (size_t t = 0; t < N; ++t)
@@ -228,6 +234,7 @@ void StageLog::load_state(const std::string& blob) {
   epte_wz_ = std::move(wz);
   alive_ = std::move(alive);
   status_ = std::move(status);
+  partial_ = std::move(partial);
   success_rate_ = last[0];
   last_episodes_ = long(last[1]);
 }

@@ -55,8 +55,9 @@ class StageLog {
  public:
   StageLog(const curriculum::TaskSpace& space, int num_envs, int episode_length);
 
-  // an env's new episode of `task`
-  void start(int env, int task);
+  // an env's new episode of `task`; a partial one (started mid-way by init_at_random_ep_len) is
+  // tracked but not counted: its early time-out would read as a fall in EPTE-SP
+  void start(int env, int task, bool partial = false);
   // one policy step of env (its trace before any reset, the step's reward); a done step finishes the
   // episode into the open stage and the caller then start()s the next one
   void step(int env, const rl::StepTrace& t, double reward);
@@ -77,6 +78,7 @@ class StageLog {
  private:
   int num_tasks_, episode_length_;
   std::vector<curriculum::EpisodeTracker> trackers_;
+  std::vector<int8_t> partial_;  // per env: the open episode is not counted
   // per task, the open stage: episodes, sums of reward, EPTE-SP v_x / w_z, alive steps
   std::vector<int64_t> count_;
   std::vector<double> reward_, epte_vx_, epte_wz_, alive_;

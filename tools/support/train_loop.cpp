@@ -114,8 +114,9 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions());
   ppo_->init(rng_);
   env_->reset();
+  if (cfg_.init_at_random_ep_len) env_->randomize_episode_lengths();
   stage_log_ = std::make_unique<StageLog>(cur_->space(), cfg_.num_envs, env_->max_episode_length());
-  for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e));
+  for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e), cfg_.init_at_random_ep_len);
   gae_scores_ = std::make_unique<AbsGaeScores>(cfg_.num_envs);
 }
 
