@@ -26,6 +26,10 @@ void check_sim_params(const SimParams& sp) {
   require(std::isfinite(sp.solver.slop) && sp.solver.slop >= 0.0, "solver.slop", sp.solver.slop, "must be >= 0");
   require(std::isfinite(sp.contact.margin) && sp.contact.margin >= 0.0, "contact.margin", sp.contact.margin,
           "must be >= 0");
+  require(std::isfinite(sp.contact.speculative_time) && sp.contact.speculative_time >= 0.0, "contact.speculative_time",
+          sp.contact.speculative_time, "must be >= 0");
+  require(std::isfinite(sp.contact.max_margin) && sp.contact.max_margin >= sp.contact.margin, "contact.max_margin",
+          sp.contact.max_margin, "must be >= contact.margin");
   require(sp.contact.body_slots >= 0, "contact.body_slots", sp.contact.body_slots, "must be >= 0");
   require(sp.contact.sphere_contacts >= 1 && sp.contact.sphere_contacts <= 2, "contact.sphere_contacts",
           sp.contact.sphere_contacts, "must be 1 or 2");

@@ -65,6 +65,8 @@ TEST(Step, SimParamsDefaultsAndChecks) {
   bad([](sim::SimParams& p) { p.solver.erp = 1.5; }, "solver.erp");
   bad([](sim::SimParams& p) { p.solver.slop = -1e-3; }, "solver.slop");
   bad([](sim::SimParams& p) { p.contact.margin = -0.1; }, "contact.margin");
+  bad([](sim::SimParams& p) { p.contact.speculative_time = -0.01; }, "contact.speculative_time");
+  bad([](sim::SimParams& p) { p.contact.max_margin = 0.005; }, "contact.max_margin");
   bad([](sim::SimParams& p) { p.gravity[1] = INFINITY; }, "gravity[1]");
   bad([](sim::SimParams& p) { p.motor.effort = 0.0; }, "motor.effort");
 }

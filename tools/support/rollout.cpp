@@ -71,6 +71,8 @@ void apply_override(RolloutConfig& c, const std::string& kv) {
   else if (key == "solver.erp") c.sim.solver.erp = num();
   else if (key == "solver.slop") c.sim.solver.slop = num();
   else if (key == "contact.margin") c.sim.contact.margin = num();
+  else if (key == "contact.speculative_time") c.sim.contact.speculative_time = num();
+  else if (key == "contact.max_margin") c.sim.contact.max_margin = num();
   else if (key == "contact.body_slots") c.sim.contact.body_slots = parse_int(key, value);
   else if (key == "contact.sphere_contacts") c.sim.contact.sphere_contacts = parse_int(key, value);
   else if (key == "gravity.x") c.sim.gravity[0] = num();
@@ -91,7 +93,7 @@ void apply_override(RolloutConfig& c, const std::string& kv) {
   else
     throw std::invalid_argument("rollout: unknown key '" + key +
                                 "' (keys: dt, solver.iterations, solver.erp, solver.slop, contact.margin, "
-                                "contact.body_slots, contact.sphere_contacts, gravity.x|y|z, motor.saturation, motor.effort, "
+                                "contact.speculative_time, contact.max_margin, contact.body_slots, contact.sphere_contacts, gravity.x|y|z, motor.saturation, motor.effort, "
                                 "motor.vmax, kp, kd, mu, added_base_mass, decimation, action_scale, "
                                 "spawn_height, fall_height, fall_tilt)");
   check_rollout_config(c);
