@@ -41,6 +41,7 @@ struct EnvBook {
   double last_action[12] = {};
   double last_joint_vel[12] = {};
   double sums[kNumRewardTerms] = {};
+  double reward_sum = 0.0;   // the step rewards as handed to PPO
   FeetAirTimeFiltered feet;  // legged_gym's air time (air_time_mode policy_step)
   EnvRng rng;
 };
@@ -111,6 +112,7 @@ struct LocomotionImpl {
     std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
     std::fill(std::begin(b.last_joint_vel), std::end(b.last_joint_vel), 0.0);
     std::fill(std::begin(b.sums), std::end(b.sums), 0.0);
+    b.reward_sum = 0.0;
     b.feet = FeetAirTimeFiltered{};
     // spawn: uniform in the terrain's spawn square, base at spawn height above the surface
     const double half = terrain->spawn_half_extent(info.terrain);
@@ -184,7 +186,9 @@ struct LocomotionImpl {
     // a state that is not finite ends the episode as a fall (reported through the trace)
     const bool finite = std::isfinite(total) && std::isfinite(q[2]);
     const bool terminated = phys.base_force(e) > cfg.base_contact_threshold || !finite;
-    rew[e] = float(finite ? (cfg.only_positive_rewards ? std::max(total, 0.0) : total) : 0.0);
+    const double given = finite ? (cfg.only_positive_rewards ? std::max(total, 0.0) : total) : 0.0;
+    rew[e] = float(given);
+    b.reward_sum += given;
     term[e] = terminated;
     timeout[e] = !terminated && b.length >= max_len();
     done[e] = terminated || timeout[e];
@@ -284,7 +288,8 @@ void Locomotion::step(const float* actions) {
     r.length = b.length;
     r.terminated = I.term[e];
     r.time_out = I.timeout[e];
-    for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k], r.reward += b.sums[k];
+    for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k];
+    r.reward = b.reward_sum;
     r.command = {b.command[0], b.command[1], b.command[2]};
     I.finished.push_back(r);
     b.task = I.source->next_task(e);

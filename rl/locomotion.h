@@ -189,7 +189,7 @@ struct EpisodeRecord {
   int env = 0, task = 0;
   int length = 0;                  // policy steps
   bool terminated = false, time_out = false;
-  double reward = 0.0;             // sum of all terms
+  double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
   std::array<double, kNumRewardTerms> terms{};
   std::array<double, 3> command{};
 };

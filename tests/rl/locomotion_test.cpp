@@ -112,7 +112,7 @@ TEST(Locomotion, TimeOutEndsTheEpisodeWithItsFlag) {
   EXPECT_EQ(r.length, 5);
   double sum = 0;
   for (double x : r.terms) sum += x;
-  EXPECT_DOUBLE_EQ(sum, r.reward);
+  EXPECT_NEAR(sum, r.reward, 1e-9);  // the same sum in another order
 }
 
 TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
@@ -151,8 +151,13 @@ TEST(Locomotion, OnlyPositiveRewardsClipsTheStepRewardNotTheEpisodeSums) {
       for (size_t i = 0; i < a.size(); ++i) a[i] = 0.4f * std::sin(1.3f * float(i) + 2.0f * float(k));
       env.step(a.data());
       for (int e = 0; e < 4; ++e) rewards.push_back(env.rewards()[e]);
-      for (const rl::EpisodeRecord& r : env.finished())
+      for (const rl::EpisodeRecord& r : env.finished()) {
         for (double x : r.terms) sums.push_back(x);
+        // the episode's reward is what PPO got: 0 under the clip, the terms' sum without it
+        double terms = 0.0;
+        for (double x : r.terms) terms += x;
+        EXPECT_NEAR(r.reward, clip ? 0.0 : terms, 1e-9);
+      }
     }
   };
   std::vector<float> raw, clipped;
