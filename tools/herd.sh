@@ -2,7 +2,8 @@
 # Herd's one entry point: installs what is missing (Debian 12), builds when sources changed, runs herd.
 #   tools/herd.sh <subcommand> [args]   run build/release/tools/herd <subcommand> [args]
 #   tools/herd.sh test [ctest args]     build and run the whole suite with ctest
-#   tools/herd.sh train [args]          the main job: herd train, --task flat unless a task or config is given
+#   tools/herd.sh train [args]          the main job: herd train, --task exp_a_flat (LP-ACRL on experiment A)
+#                                       unless a task or config is given
 # Environment: HERD_BUILD_DIR (default build/release), HERD_CMAKE_ARGS (extra configure flags).
 set -euo pipefail
 
@@ -53,10 +54,10 @@ case "$cmd" in
     exec ctest --output-on-failure --parallel "$(nproc)" --timeout 1800 "$@"
     ;;
   train)
-    # the main job: with neither --task nor --config, train the default task (experiment A, flat)
+    # the main job: with neither --task nor --config, LP-ACRL on experiment A (flat, 8 speed tasks)
     case " $* " in
       *" --task"*|*" --config"*) exec "$build/tools/herd" train "$@" ;;
-      *) exec "$build/tools/herd" train --task flat "$@" ;;
+      *) exec "$build/tools/herd" train --task exp_a_flat "$@" ;;
     esac
     ;;
   *)

@@ -18,8 +18,14 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
+  # the training recipe of rl/tasks/flat.yaml (measured there): SPEC §1's stiff gains 300 / 5 (and,
+  # in code defaults, legged_gym's once-per-policy-step air-time count)
+  kp: 300.0
+  kd: 5.0
   # the reward weights are rl/locomotion.h's defaults (RewardWeights: SPEC §4, each term times the
-  # policy dt 0.02), as in exp_b_terrains and exp_c_scaled
+  # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term
+  rewards:
+    flat_orientation_l2: 5.0
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}
@@ -33,3 +39,9 @@ curriculum:
 ppo:
   actor_hidden: [128, 128, 128]
   critic_hidden: [128, 128, 128]
+  empirical_normalization: true
+  num_threads: 2
+  # rsl_rl's initial std 1.0 made the stiff robot's noise cost more than any tracking could earn:
+  # 4096 envs learned to fall (mean episode 19 steps at iteration 32, the adaptive lr down to 3e-5);
+  # at 0.5 the episodes last the full 20 s from iteration 1
+  init_noise_std: 0.5

@@ -15,6 +15,10 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: true
+  # the training recipe of rl/tasks/flat.yaml (measured there): SPEC §1's stiff gains 300 / 5 (and,
+  # in code defaults, legged_gym's once-per-policy-step air-time count)
+  kp: 300.0
+  kd: 5.0
 
 tasks:
   vx: {lo: 0.0, hi: 2.5, cells: 5}
@@ -29,3 +33,6 @@ curriculum:
 ppo:
   actor_hidden: [512, 256, 128]
   critic_hidden: [512, 256, 128]
+  empirical_normalization: true
+  num_threads: 2
+  init_noise_std: 0.5  # flat.yaml's measurement

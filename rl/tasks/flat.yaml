@@ -13,6 +13,12 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
+  # SPEC §1's stiff gains instead of its default kp 80 / kd 2: at 80 / 2 an open-loop trot keeps every
+  # foot on the ground 73-88% of the time and does not move (the stance legs sag under the load of
+  # two legs); at 300 / 5 the same trot walks 1 m in 4 s either way (tests/rl/gait_test.cpp), and
+  # 4096-env runs at 80 / 2 stood still (EPTE-SP v_x 99.4% at 0.5-1.0 m/s after 50 iterations)
+  kp: 300.0
+  kd: 5.0
   # the paper's weights (SPEC §4; its table is Rudin et al. 2022's, legged_gym), each term times the
   # policy dt 0.02, except two whose units make them dominate: the paper's "joint motion" 0.001
   # (|qddot|^2 + |qdot|^2) keeps 0.001 on |qdot|^2 but takes legged_gym / IsaacLab's 2.5e-7 on
@@ -33,9 +39,9 @@ env:
     feet_air_time: 2.0
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
-  # legged_gym's only_positive_rewards (the default of the code base the paper's table comes from):
-  # the step's summed reward is clipped at 0, so early episodes do not learn to end themselves
-  only_positive_rewards: true
+  # env.only_positive_rewards (legged_gym's clip at 0) stays off: under these penalties and the
+  # initial action noise the clipped episode reward was ~0 (<= 4e-4) on all 8 tasks over the first
+  # 10 iterations (exp_a_flat, 512 envs), so PPO and the curricula saw no signal at all
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}
@@ -53,3 +59,7 @@ ppo:
   # IsaacLab) otherwise dominate the first layer's input
   empirical_normalization: true
   num_threads: 2
+  # rsl_rl's initial std 1.0 made the stiff robot's noise cost more than any tracking could earn:
+  # 4096 envs learned to fall (mean episode 19 steps at iteration 32, the adaptive lr down to 3e-5);
+  # at 0.5 the episodes last the full 20 s from iteration 1
+  init_noise_std: 0.5
