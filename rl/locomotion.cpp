@@ -54,6 +54,7 @@ struct LocomotionImpl {
   TaskSource* source;
   int n, nobs;
   uint64_t seed;
+  bool air_policy_step;  // cfg.air_time_mode == "policy_step", read once
   sim::ThreadPool pool;  // rewards, resets and observations per env
   Physics phys;
   terrain::HeightScan scan;
@@ -67,7 +68,8 @@ struct LocomotionImpl {
   LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
                  uint64_t sd, TaskSource& src, int threads)
       : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), seed(sd),
-        pool(std::max(1, threads)), phys(m, c, num_envs, threads, first_field(t).res()),
+        air_policy_step(c.air_time_mode == "policy_step"), pool(std::max(1, threads)),
+        phys(m, c, num_envs, threads, first_field(t).res()),
         q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
         rew(num_envs), targets(size_t(num_envs) * kNumActions), done(num_envs), timeout(num_envs),
         term(num_envs), traces(num_envs) {
@@ -174,7 +176,7 @@ struct LocomotionImpl {
       in.last_action[j] = b.last_action[j];
     }
     in.collisions = phys.collisions(e);
-    if (cfg.air_time_mode == "policy_step")
+    if (air_policy_step)
       in.air_time_sum = b.feet.update(phys.foot_contact(e), float(dt()), cfg.air_time_target);
     else
       in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;

@@ -41,7 +41,4 @@ ppo:
   critic_hidden: [128, 128, 128]
   empirical_normalization: true
   num_threads: 2
-  # rsl_rl's initial std 1.0 made the stiff robot's noise cost more than any tracking could earn:
-  # 4096 envs learned to fall (mean episode 19 steps at iteration 32, the adaptive lr down to 3e-5);
-  # at 0.5 the episodes last the full 20 s from iteration 1
-  init_noise_std: 0.5
+  init_noise_std: 0.5  # flat.yaml's measurement
