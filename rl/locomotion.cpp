@@ -55,6 +55,7 @@ struct LocomotionImpl {
   int n, nobs;
   uint64_t seed;
   bool air_policy_step;  // cfg.air_time_mode == "policy_step", read once
+  double penalty_k = 1.0;  // the cost terms' curriculum factor (set by the trainer)
   sim::ThreadPool pool;  // rewards, resets and observations per env
   Physics phys;
   terrain::HeightScan scan;
@@ -176,6 +177,7 @@ struct LocomotionImpl {
       in.last_action[j] = b.last_action[j];
     }
     in.collisions = phys.collisions(e);
+    in.penalty_scale = penalty_k;
     if (air_policy_step)
       in.air_time_sum = b.feet.update(phys.foot_contact(e), float(dt()), cfg.air_time_target);
     else
@@ -242,6 +244,13 @@ void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) {
   if (env < 0 || env >= impl_->n) throw std::out_of_range("set_base_velocity: env " + std::to_string(env));
   impl_->phys.set_base_velocity(env, {float(v[0]), float(v[1]), float(v[2])});
 }
+
+void Locomotion::set_penalty_scale(double k) {
+  if (!(std::isfinite(k) && k > 0 && k <= 1))
+    throw std::invalid_argument("set_penalty_scale: " + std::to_string(k) + " outside (0, 1]");
+  impl_->penalty_k = k;
+}
+double Locomotion::penalty_scale() const { return impl_->penalty_k; }
 
 void Locomotion::reset() {
   LocomotionImpl& I = *impl_;

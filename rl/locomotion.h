@@ -97,6 +97,13 @@ struct LocomotionConfig {
   // legged_gym's only_positive_rewards: the step's summed reward is clipped at 0 (the per-term
   // episode sums are kept unclipped); off by default (the paper does not say)
   bool only_positive_rewards = false;
+  // Hwangbo et al. 2019 (Sci. Robotics 4, "Learning agile and dynamic motor skills for legged
+  // robots"): a curriculum factor k on the cost terms (every term but the two tracking terms; the air
+  // time too, a cost while the action noise makes the feet touch down after short lifts),
+  // k_i = start^(rate^i) at PPO iteration i, so the costs grow from start toward their full weight;
+  // start 1 (the default) is off. The trainer sets k each iteration (penalty_scale below).
+  double penalty_scale_start = 1.0;
+  double penalty_scale_rate = 1.0;
   // the stepper behind rl::Physics: "engine" (sim::Engine, SIMD lanes, one lane = one env) or
   // "scalar" (sim::step<float> per env, the reference the engine equals bit for bit)
   std::string physics = "engine";
@@ -153,10 +160,13 @@ struct RewardInput {
   std::array<double, 12> joint_acc{}, joint_vel{}, joint_torque{}, action{}, last_action{};
   int collisions = 0;                          // thigh/shank bodies in contact
   double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
+  double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
-// out[t] = weight_t * term_t * dt for every term
+// out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms)
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out);
+// the cost terms' factor at PPO iteration i: penalty_scale_start^(penalty_scale_rate^i)
+double penalty_scale(const LocomotionConfig& c, int64_t iteration);
 
 // foot air time (IsaacLab's ContactSensor track_air_time) per physics step, in float as the engine
 // keeps it: a foot in contact ends its air phase; touchdowns and the air time they ended accumulate
@@ -243,6 +253,9 @@ class Locomotion {
 
   // overwrite one env's base linear velocity (world frame), e.g. a push from a test or a tool
   void set_base_velocity(int env, const std::array<double, 3>& v_world);
+  // the cost terms' curriculum factor for the steps that follow (1 until set; see penalty_scale_start)
+  void set_penalty_scale(double k);
+  double penalty_scale() const;
 
   // every env's state, RNG and episode bookkeeping as bytes (a checkpoint's blob); load_state
   // throws std::runtime_error on a blob of another size or layout

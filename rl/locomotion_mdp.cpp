@@ -40,6 +40,10 @@ void validate(const LocomotionConfig& c) {
   require(std::isfinite(c.foot_contact_threshold) && c.foot_contact_threshold >= 0, "foot_contact_threshold",
           c.foot_contact_threshold, "must be >= 0");
   require(std::isfinite(c.air_time_target), "air_time_target", c.air_time_target, "must be finite");
+  require(std::isfinite(c.penalty_scale_start) && c.penalty_scale_start > 0 && c.penalty_scale_start <= 1,
+          "penalty_scale_start", c.penalty_scale_start, "must be in (0, 1]");
+  require(std::isfinite(c.penalty_scale_rate) && c.penalty_scale_rate > 0 && c.penalty_scale_rate <= 1,
+          "penalty_scale_rate", c.penalty_scale_rate, "must be in (0, 1]");
   if (c.air_time_mode != "policy_step" && c.air_time_mode != "physics_step")
     throw std::invalid_argument("env.air_time_mode = '" + c.air_time_mode + "': must be 'policy_step' or 'physics_step'");
   if (c.physics != "engine" && c.physics != "scalar")
@@ -112,6 +116,13 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
   out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
   for (double& x : out) x *= dt;
+  for (int k : {kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate, kCollisions, kFeetAirTime,
+                kFlatOrientation})
+    out[k] *= in.penalty_scale;
+}
+
+double penalty_scale(const LocomotionConfig& c, int64_t iteration) {
+  return std::pow(c.penalty_scale_start, std::pow(c.penalty_scale_rate, double(std::max<int64_t>(0, iteration))));
 }
 
 void FeetAirTime::update(const std::array<bool, 4>& in_contact, float dt) {

@@ -22,6 +22,9 @@ env:
   # in code defaults, legged_gym's once-per-policy-step air-time count)
   kp: 300.0
   kd: 5.0
+  # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
+  penalty_scale_start: 0.005
+  penalty_scale_rate: 0.99
   # the reward weights are rl/locomotion.h's defaults (RewardWeights: SPEC §4, each term times the
   # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term
   rewards:

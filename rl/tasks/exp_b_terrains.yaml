@@ -21,6 +21,9 @@ env:
   # in code defaults, legged_gym's once-per-policy-step air-time count)
   kp: 300.0
   kd: 5.0
+  # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
+  penalty_scale_start: 0.005
+  penalty_scale_rate: 0.99
 
 tasks:
   vx: {lo: 0.0, hi: 1.0, cells: 1}

@@ -39,6 +39,16 @@ env:
     feet_air_time: 2.0
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
+  # Hwangbo et al. 2019's cost curriculum (rl/locomotion.h): every cost term and the air time times
+  # k_i = 0.005^(0.99^i) at PPO iteration i: 0.005 at the start, 0.14 at 100, 0.49 at 200, 0.77 at 300.
+  # Without it the costs of the action noise (torques under the stiff gains, roll/pitch rate, joint
+  # acceleration, short touchdowns) pull the std from 0.5 to 0.2-0.3 within 60-90 iterations and the
+  # policy stands (EPTE-SP 0.90 at 0.5-1.0 m/s after 88 iterations, 4096 envs); with the costs at 0
+  # the same run walks (0.64 after 80). With this schedule: 0.16 at 0.5-1.0 and 1.0-1.5 m/s after
+  # 140 iterations (stage log, with the action noise). k_0 = 0.1 (Hwangbo's 0.3 is of the same order)
+  # still collapsed the std (0.22 at 88).
+  penalty_scale_start: 0.005
+  penalty_scale_rate: 0.99
   # env.only_positive_rewards (legged_gym's clip at 0) stays off: under these penalties and the
   # initial action noise the clipped episode reward was ~0 (<= 4e-4) on all 8 tasks over the first
   # 10 iterations (exp_a_flat, 512 envs), so PPO and the curricula saw no signal at all

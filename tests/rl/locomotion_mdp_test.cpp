@@ -137,6 +137,56 @@ TEST(LocomotionMdp, PenaltyTerms) {
   EXPECT_DOUBLE_EQ(r[rl::kLinVelZ], -0.25 * dt);
 }
 
+// Hwangbo et al. 2019's curriculum factor scales the cost terms (the air time too), not the tracking terms
+TEST(LocomotionMdp, PenaltyScaleMultipliesTheCostTermsOnly) {
+  rl::LocomotionConfig c;
+  c.rewards.flat_orientation = 5.0;
+  rl::RewardInput in = zero_input();
+  in.command = {1.0, 0.0, 0.2};
+  in.lin_vel_b = {0.7, 0.1, 0.5};
+  in.ang_vel_b = {0.3, -0.4, 0.1};
+  in.gravity_b = {0.3, -0.4, -0.866};
+  in.joint_acc[0] = 10.0;
+  in.joint_vel[11] = 2.0;
+  in.joint_torque[3] = 50.0;
+  in.action[5] = 1.0;
+  in.collisions = 2;
+  in.air_time_sum = -0.3;
+  std::array<double, rl::kNumRewardTerms> full, scaled;
+  rl::reward_terms(c, in, 0.02, full);
+  in.penalty_scale = 0.25;
+  rl::reward_terms(c, in, 0.02, scaled);
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) {
+    const bool kept = k == rl::kTrackLinVelXy || k == rl::kTrackAngVelZ;
+    EXPECT_NE(full[k], 0.0) << rl::reward_term_name(k);  // every term is exercised
+    EXPECT_DOUBLE_EQ(scaled[k], kept ? full[k] : 0.25 * full[k]) << rl::reward_term_name(k);
+  }
+}
+
+TEST(LocomotionMdp, PenaltyScaleScheduleAndItsChecks) {
+  rl::LocomotionConfig c;
+  EXPECT_EQ(rl::penalty_scale(c, 0), 1.0);  // off by default
+  EXPECT_EQ(rl::penalty_scale(c, 500), 1.0);
+  c.penalty_scale_start = 0.1;
+  c.penalty_scale_rate = 0.99;
+  EXPECT_DOUBLE_EQ(rl::penalty_scale(c, 0), 0.1);  // k_0 = start
+  EXPECT_NEAR(rl::penalty_scale(c, 100), std::pow(0.1, std::pow(0.99, 100)), 1e-15);
+  EXPECT_NEAR(rl::penalty_scale(c, 100), 0.4305, 1e-4);  // 0.1^0.366
+  EXPECT_GT(rl::penalty_scale(c, 300), rl::penalty_scale(c, 200));  // rises toward 1
+  EXPECT_LT(rl::penalty_scale(c, 300), 1.0);
+  rl::validate(c);
+  c.penalty_scale_start = 0.0;
+  try {
+    rl::validate(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("env.penalty_scale_start"), std::string::npos) << e.what();
+  }
+  c.penalty_scale_start = 0.5;
+  c.penalty_scale_rate = 1.5;
+  EXPECT_THROW(rl::validate(c), std::invalid_argument);
+}
+
 TEST(LocomotionMdp, FlatOrientationIsOffByDefaultAndPenalizesTilt) {
   rl::LocomotionConfig c;
   rl::RewardInput in = zero_input();

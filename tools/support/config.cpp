@@ -61,6 +61,8 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("air_time_mode", c.air_time_mode);
   v.field("random_yaw", c.random_yaw);
   v.field("only_positive_rewards", c.only_positive_rewards);
+  v.field("penalty_scale_start", c.penalty_scale_start);
+  v.field("penalty_scale_rate", c.penalty_scale_rate);
   v.field("physics", c.physics);
   v.section("rewards", [&] {
     rl::RewardWeights& w = c.rewards;

@@ -127,6 +127,9 @@ IterationStats Trainer::iterate() {
   IterationStats st;
   const auto t0 = clock::now();
   const int T = cfg_.ppo.num_steps_per_env;
+  // a pure function of the iteration counter, so a resumed run sets the same factor
+  st.penalty_scale = rl::penalty_scale(cfg_.env, ppo_->iteration());
+  env_->set_penalty_scale(st.penalty_scale);
   std::array<double, rl::kNumRewardTerms> sums{};
   for (int t = 0; t < T; ++t) {
     const float* actions = ppo_->act(env_->observations(), nullptr, rng_);
@@ -253,7 +256,7 @@ std::vector<std::string> metric_tags() {
   std::vector<std::string> t = {"Loss/value_function", "Loss/surrogate",    "Loss/entropy",
                                 "Loss/learning_rate",  "Policy/mean_noise_std", "Perf/total_fps",
                                 "Perf/collection time", "Perf/learning_time", "Train/mean_reward",
-                                "Train/mean_episode_length"};
+                                "Train/mean_episode_length", "Train/penalty_scale"};
   for (int k = 0; k < rl::kNumRewardTerms; ++k) t.push_back(std::string("Episode_Reward/") + rl::reward_term_name(k));
   return t;
 }
@@ -265,6 +268,7 @@ std::vector<std::optional<double>> metric_values(const IterationStats& s) {
                                           s.ppo.learning_rate, s.ppo.mean_std, s.fps, s.collection_s, s.learning_s};
   v.push_back(s.has_episodes ? std::optional(s.mean_reward) : std::nullopt);
   v.push_back(s.has_episodes ? std::optional(s.mean_episode_length) : std::nullopt);
+  v.push_back(s.penalty_scale);
   for (int k = 0; k < rl::kNumRewardTerms; ++k)
     v.push_back(s.episodes ? std::optional(s.episode_terms[k]) : std::nullopt);
   return v;
@@ -301,6 +305,7 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
   if (s.has_episodes) {
     line("Mean reward", fmt::format("{:.2f}", s.mean_reward));
     line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));
+    if (s.penalty_scale < 1.0) line("Penalty scale", fmt::format("{:.3f}", s.penalty_scale));
   }
   if (s.episodes)
     for (int k = 0; k < rl::kNumRewardTerms; ++k)

@@ -62,6 +62,7 @@ struct IterationStats {
   int episodes = 0;              // finished in this iteration
   bool stage_closed = false;     // a curriculum stage closed at this iteration (stage_log rows written)
   double success_rate = 0.0;     // StageLog::success_rate() after the last closed stage
+  double penalty_scale = 1.0;    // the cost terms' curriculum factor of this iteration (env.penalty_scale_*)
 };
 
 // the model, terrain, curriculum, task and PPO of a config, built once

@@ -51,6 +51,31 @@ TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
   EXPECT_NE(c.ppo().policy().params()[0], pa[0]);
 }
 
+// the cost terms' curriculum factor follows the PPO iteration counter, so a resumed run sets it too
+TEST(TrainLoop, PenaltyScaleFollowsTheIterationAcrossAResume) {
+  const std::string ckpt = testing::TempDir() + "/herd_resume_penalty.ckpt";
+  tools::TrainConfig cfg = tiny();
+  cfg.env.penalty_scale_start = 0.1;
+  cfg.env.penalty_scale_rate = 0.9;
+  tools::Trainer a(cfg);
+  for (int i = 0; i < 3; ++i) {
+    const tools::IterationStats st = a.iterate();
+    EXPECT_DOUBLE_EQ(st.penalty_scale, std::pow(0.1, std::pow(0.9, i))) << "iteration " << i;
+    EXPECT_DOUBLE_EQ(a.env().penalty_scale(), st.penalty_scale);
+  }
+  a.save(ckpt);
+  const tools::IterationStats next_a = a.iterate();
+  tools::Trainer b(cfg);
+  b.load(ckpt);
+  const tools::IterationStats next_b = b.iterate();
+  EXPECT_DOUBLE_EQ(next_b.penalty_scale, std::pow(0.1, std::pow(0.9, 3)));
+  EXPECT_EQ(next_a.penalty_scale, next_b.penalty_scale);
+  EXPECT_EQ(a.env().save_state(), b.env().save_state());
+  // off by default
+  tools::Trainer c(tiny());
+  EXPECT_EQ(c.iterate().penalty_scale, 1.0);
+}
+
 TEST(TrainLoop, RunFolderContents) {
   const std::string logs = testing::TempDir() + "/herd_logs_run_folder";
   fs::remove_all(logs);
