@@ -29,6 +29,7 @@ env:
   # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term
   rewards:
     flat_orientation_l2: 5.0
+    feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}

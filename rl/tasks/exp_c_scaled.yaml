@@ -22,6 +22,8 @@ env:
   # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
   penalty_scale_start: 0.005
   penalty_scale_rate: 0.99
+  rewards:
+    feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
 
 tasks:
   vx: {lo: 0.0, hi: 2.5, cells: 5}

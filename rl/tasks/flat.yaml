@@ -36,7 +36,13 @@ env:
     dof_torques_l2: 0.00002
     action_rate_l2: 0.01
     undesired_contacts: 0.001
-    feet_air_time: 2.0
+    # twice the paper's 2: under the cost curriculum below the air time weighs 4 k_i (0.02 at the
+    # start, 0.57 at iteration 100, 1.97 at 200, 3.08 at 300). With 2 the run walked (EPTE-SP 21-30% at
+    # 0.5-1.0 m/s) but the deterministic policy fell in 25% of those episodes (64 per bin), nearly all
+    # by stubbing a foot at high friction (survival at 0.5-1.0 m/s: 100% with mu 0.5, 58% with 1.0,
+    # 30% with 1.25); with 4 it lifts its feet: survival 98-100% at 0.5-1.0 and 95-98% at 1.0-1.5 m/s
+    # (three eval seeds of 64 episodes)
+    feet_air_time: 4.0
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
   # Hwangbo et al. 2019's cost curriculum (rl/locomotion.h): every cost term and the air time times
@@ -44,9 +50,10 @@ env:
   # Without it the costs of the action noise (torques under the stiff gains, roll/pitch rate, joint
   # acceleration, short touchdowns) pull the std from 0.5 to 0.2-0.3 within 60-90 iterations and the
   # policy stands (EPTE-SP 0.90 at 0.5-1.0 m/s after 88 iterations, 4096 envs); with the costs at 0
-  # the same run walks (0.64 after 80). With this schedule: 0.16 at 0.5-1.0 and 1.0-1.5 m/s after
-  # 140 iterations (stage log, with the action noise). k_0 = 0.1 (Hwangbo's 0.3 is of the same order)
-  # still collapsed the std (0.22 at 88).
+  # the same run walks (0.64 after 80). With this schedule (and the air time at 2): 0.16 at 0.5-1.0
+  # and 1.0-1.5 m/s after 140 iterations (stage log, with the action noise). k_0 = 0.1 (Hwangbo's 0.3
+  # is of the same order) still collapsed the std (0.22 at 88); 0.005^(0.9875^i), a faster ramp,
+  # walked as well (eval survival 92% / 88% at 0.5-1.0 / 1.0-1.5 m/s).
   penalty_scale_start: 0.005
   penalty_scale_rate: 0.99
   # env.only_positive_rewards (legged_gym's clip at 0) stays off: under these penalties and the
