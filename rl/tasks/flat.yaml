@@ -40,8 +40,8 @@ env:
     # start, 0.57 at iteration 100, 1.97 at 200, 3.08 at 300). With 2 the run walked (EPTE-SP 21-30% at
     # 0.5-1.0 m/s) but the deterministic policy fell in 25% of those episodes (64 per bin), nearly all
     # by stubbing a foot at high friction (survival at 0.5-1.0 m/s: 100% with mu 0.5, 58% with 1.0,
-    # 30% with 1.25); with 4 it lifts its feet: survival 98-100% at 0.5-1.0 and 95-98% at 1.0-1.5 m/s
-    # (three eval seeds of 64 episodes)
+    # 30% with 1.25); with 4 it lifts its feet: survival 94.9% at 0.5-1.0 and 96.9% at 1.0-1.5 m/s
+    # (herd eval, 256 episodes per bin; 93.8-98.4% at 0.5-1.0 over five seeds of 64)
     feet_air_time: 4.0
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
