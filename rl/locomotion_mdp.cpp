@@ -115,10 +115,11 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kCollisions] = -w.collisions * in.collisions;
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
   out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
-  for (double& x : out) x *= dt;
-  for (int k : {kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate, kCollisions, kFeetAirTime,
-                kFlatOrientation})
-    out[k] *= in.penalty_scale;
+  // every term but the two tracking terms is a cost under the curriculum factor
+  for (int k = 0; k < kNumRewardTerms; ++k) {
+    out[k] *= dt;
+    if (k != kTrackLinVelXy && k != kTrackAngVelZ) out[k] *= in.penalty_scale;
+  }
 }
 
 double penalty_scale(const LocomotionConfig& c, int64_t iteration) {

@@ -50,7 +50,7 @@ env:
   # Without it the costs of the action noise (torques under the stiff gains, roll/pitch rate, joint
   # acceleration, short touchdowns) pull the std from 0.5 to 0.2-0.3 within 60-90 iterations and the
   # policy stands (EPTE-SP 0.90 at 0.5-1.0 m/s after 88 iterations, 4096 envs); with the costs at 0
-  # the same run walks (0.64 after 80). With this schedule (and the air time at 2): 0.16 at 0.5-1.0
+  # the same run keeps improving (0.64 after 80). With this schedule (and the air time at 2): 0.16 at 0.5-1.0
   # and 1.0-1.5 m/s after 140 iterations (stage log, with the action noise). k_0 = 0.1 (Hwangbo's 0.3
   # is of the same order) still collapsed the std (0.22 at 88); 0.005^(0.9875^i), a faster ramp,
   # walked as well (eval survival 92% / 88% at 0.5-1.0 / 1.0-1.5 m/s).

@@ -305,8 +305,8 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
   if (s.has_episodes) {
     line("Mean reward", fmt::format("{:.2f}", s.mean_reward));
     line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));
-    if (s.penalty_scale < 1.0) line("Penalty scale", fmt::format("{:.3f}", s.penalty_scale));
   }
+  if (s.penalty_scale < 1.0) line("Penalty scale", fmt::format("{:.3f}", s.penalty_scale));
   if (s.episodes)
     for (int k = 0; k < rl::kNumRewardTerms; ++k)
       line(std::string("Mean episode ") + rl::reward_term_name(k), fmt::format("{:.4f}", s.episode_terms[k]));
