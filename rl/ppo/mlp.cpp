@@ -4,6 +4,7 @@
 #include "rl/ppo/parallel.h"
 
 #include <cmath>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +40,7 @@ Mlp<S>::Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch)
     act_.emplace_back(VecX<S>::Zero(Eigen::Index(sizes_[l + 1]) * max_batch_));
     widest = std::max(widest, sizes_[l + 1]);
   }
+  widest_ = widest;
   delta_a_ = VecX<S>::Zero(Eigen::Index(widest) * max_batch_);
   delta_b_ = VecX<S>::Zero(Eigen::Index(widest) * max_batch_);
 }
@@ -57,69 +59,72 @@ template <class S>
 const S* Mlp<S>::forward(const S* in, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::forward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
-  const S* x = in;
-  for (int l = 0; l < num_layers(); ++l) {
-    const int n_in = sizes_[l], n_out = sizes_[l + 1];
-    const bool hidden = l + 1 < num_layers();
-    CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
-    Eigen::Map<const VecX<S>> bias(params_ + b_off_[l], n_out);
-    S* y = act_[l].data();
-    // each thread takes a range of samples (columns)
-    auto job = [&](int part, int parts) {
-      int c0, c1;
-      split_range(b, part, parts, c0, c1);
-      if (c1 == c0) return;
+  // each thread takes a range of samples (columns) through every layer: columns are independent
+  auto job = [&](int part, int parts) {
+    int c0, c1;
+    split_range(b, part, parts, c0, c1);
+    if (c1 == c0) return;
+    const S* x = in;
+    for (int l = 0; l < num_layers(); ++l) {
+      const int n_in = sizes_[l], n_out = sizes_[l + 1];
+      CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
+      Eigen::Map<const VecX<S>> bias(params_ + b_off_[l], n_out);
       CMapMat<S> X(x + Eigen::Index(c0) * n_in, n_in, c1 - c0);
-      Eigen::Map<MatX<S>> Y(y + Eigen::Index(c0) * n_out, n_out, c1 - c0);
+      Eigen::Map<MatX<S>> Y(act_[l].data() + Eigen::Index(c0) * n_out, n_out, c1 - c0);
       // z = b + W x (the bias fill replaces the zeroing pass Eigen's "=" product would make)
       Y.colwise() = bias;
       Y.noalias() += W * X;
       // elu(z) = z (z > 0), exp(z) - 1 (z <= 0) = max(z, 0) + exp(min(z, 0)) - 1 (vectorizes; select does not)
-      if (hidden) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
-    };
-    ThreadPool::instance().run(job);
-    x = y;
-  }
-  return x;
+      if (l + 1 < num_layers()) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
+      x = act_[l].data();
+    }
+  };
+  ThreadPool::instance().run(job);
+  return act_.back().data();
 }
 
 template <class S>
 void Mlp<S>::backward(const S* in, const S* d_out, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::backward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
-  // dz of the last (linear) layer is d_out itself
-  const S* dz = d_out;
-  S* spare = delta_a_.data();
-  for (int l = num_layers() - 1; l >= 0; --l) {
-    const int n_in = sizes_[l], n_out = sizes_[l + 1];
-    const S* x = l == 0 ? in : act_[l - 1].data();
-    auto job = [&](int part, int parts) {
-      CMapMat<S> dZ(dz, n_out, b);
-      CMapMat<S> X(x, n_in, b);
-      // dL/dW = dz x^T (each thread a range of W's columns), dL/db = sum over the batch of dz
-      int k0, k1;
-      split_range(n_in, part, parts, k0, k1);
-      if (k1 > k0) {
-        Eigen::Map<MatX<S>> dW(grads_ + w_off_[l] + Eigen::Index(k0) * n_out, n_out, k1 - k0);
-        dW.noalias() += dZ * X.middleRows(k0, k1 - k0).transpose();
-      }
-      if (part == 0) Eigen::Map<VecX<S>>(grads_ + b_off_[l], n_out).noalias() += dZ.rowwise().sum();
-      if (l == 0) return;
+  // part p > 0 sums its samples' gradient into a buffer of its own (grown once, when the pool grows)
+  const int threads = ThreadPool::instance().threads();
+  if (part_grads_.cols() < threads - 1) part_grads_ = MatX<S>::Zero(num_params_, threads - 1);
+  // each thread takes a range of samples through every layer, from the output back; its deltas live in
+  // its own slice [c0, c1) x widest of the ping-pong buffers, so no layer waits for another thread
+  auto job = [&](int part, int parts) {
+    int c0, c1;
+    split_range(b, part, parts, c0, c1);
+    S* g = part == 0 ? grads_ : part_grads_.col(part - 1).data();
+    if (part > 0) part_grads_.col(part - 1).setZero();
+    if (c1 == c0) return;
+    const int n = c1 - c0;
+    // dz of the last (linear) layer is d_out itself
+    const S* dz = d_out + Eigen::Index(c0) * sizes_.back();
+    S* spare = delta_a_.data() + Eigen::Index(c0) * widest_;
+    S* other = delta_b_.data() + Eigen::Index(c0) * widest_;
+    for (int l = num_layers() - 1; l >= 0; --l) {
+      const int n_in = sizes_[l], n_out = sizes_[l + 1];
+      CMapMat<S> dZ(dz, n_out, n);
+      CMapMat<S> X((l == 0 ? in : act_[l - 1].data()) + Eigen::Index(c0) * n_in, n_in, n);
+      // dL/dW = dz x^T, dL/db = sum over the samples of dz
+      Eigen::Map<MatX<S>>(g + w_off_[l], n_out, n_in).noalias() += dZ * X.transpose();
+      Eigen::Map<VecX<S>>(g + b_off_[l], n_out).noalias() += dZ.rowwise().sum();
+      if (l == 0) break;
       // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0),
-      // i.e. min(y, 0) + 1; each thread a range of samples
-      int c0, c1;
-      split_range(b, part, parts, c0, c1);
-      if (c1 == c0) return;
+      // i.e. min(y, 0) + 1
       CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
-      Eigen::Map<MatX<S>> dA(spare + Eigen::Index(c0) * n_in, n_in, c1 - c0);
-      dA.noalias() = W.transpose() * dZ.middleCols(c0, c1 - c0);
-      dA.array() *= X.middleCols(c0, c1 - c0).array().min(S(0)) + S(1);
-    };
-    ThreadPool::instance().run(job);
-    if (l == 0) break;
-    dz = spare;
-    spare = (spare == delta_a_.data()) ? delta_b_.data() : delta_a_.data();
-  }
+      Eigen::Map<MatX<S>> dA(spare, n_in, n);
+      dA.noalias() = W.transpose() * dZ;
+      dA.array() *= X.array().min(S(0)) + S(1);
+      dz = spare;
+      std::swap(spare, other);
+    }
+  };
+  ThreadPool::instance().run(job);
+  // the parts' sums, in part order (the same result for the same thread count)
+  Eigen::Map<VecX<S>> G(grads_, num_params_);
+  for (int p = 0; p + 1 < threads; ++p) G += part_grads_.col(p);
 }
 
 template class Mlp<float>;

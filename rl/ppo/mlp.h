@@ -12,8 +12,8 @@ template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>
 template <class S> using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <class S> using CMapMat = Eigen::Map<const MatX<S>>;
 
-// threads of the MLP products (process-wide rl::ThreadPool: batch columns / weight columns are split
-// between threads, each running Eigen's sequential GEMM); n >= 1
+// threads of the MLP products (process-wide rl::ThreadPool: the batch's columns are split between
+// threads, each running Eigen's sequential GEMM through every layer); n >= 1
 void set_num_threads(int n);
 int num_threads();
 
@@ -59,7 +59,9 @@ class Mlp {
   S* grads_;
   int max_batch_;
   std::vector<VecX<S>> act_;  // act_[l]: output of layer l (sizes[l+1] x max_batch storage)
-  VecX<S> delta_a_, delta_b_;  // dL/d(pre-activation), ping-pong (max width x max_batch storage)
+  int widest_ = 0;             // the widest layer output
+  VecX<S> delta_a_, delta_b_;  // dL/d(pre-activation), ping-pong (widest x max_batch storage)
+  MatX<S> part_grads_;         // column p - 1: thread part p's gradient sum (backward)
 };
 
 extern template class Mlp<float>;

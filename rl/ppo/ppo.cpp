@@ -8,6 +8,7 @@
 #include <string>
 
 #include "rl/ppo/gae.h"
+#include "rl/ppo/parallel.h"
 
 namespace rl {
 
@@ -186,50 +187,71 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   const S* mu = policy_.actor().forward(mb.obs.data(), B);
   const S* values = policy_.critic().forward(mb.critic_input(), B);
   const S* sigma = policy_.std();
+  const double inv_b = 1.0 / B;
+  // per-sample terms on the pool's threads, each a range of samples; its sums in a column of part_sums_
+  // (surrogate, value loss, KL, then d sigma), added in part order (the same result for the same thread count)
+  const int threads = ThreadPool::instance().threads();
+  if (part_sums_.cols() < threads) part_sums_ = MatX<double>::Zero(3 + na, threads);
+  auto job = [&](int part, int parts) {
+    int j0, j1;
+    split_range(B, part, parts, j0, j1);
+    double surrogate = 0, value_loss = 0, kl = 0;
+    double* d_sigma = part_sums_.col(part).data() + 3;
+    std::fill(d_sigma, d_sigma + na, 0.0);
+    for (int j = j0; j < j1; ++j) {
+      const S* a = mb.actions.data() + Eigen::Index(j) * na;
+      const S* m = mu + Eigen::Index(j) * na;
+      // KL(old || current), without gradient (rsl_rl adapts the lr with it)
+      kl += double(gaussian_kl(mb.old_mu.data() + Eigen::Index(j) * na, mb.old_sigma.data() + Eigen::Index(j) * na, m,
+                               sigma, na));
+      // clipped surrogate: max(-A r, -A clip(r, 1 - c, 1 + c)), r = exp(log pi - log pi_old)
+      const S lp = gaussian_log_prob(a, m, sigma, na);
+      const S ratio = std::exp(lp - mb.old_log_prob[j]);
+      const S adv = mb.advantages[j];
+      const S s1 = -adv * ratio;
+      const S s2 = -adv * std::clamp(ratio, S(1) - clip, S(1) + clip);
+      surrogate += double(std::max(s1, s2));
+      // d max / d r as torch (a tie splits the gradient); clamp passes it inside [1 - c, 1 + c]
+      const S inside = (ratio >= S(1) - clip && ratio <= S(1) + clip) ? S(1) : S(0);
+      const S w1 = s1 > s2 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
+      const S w2 = s2 > s1 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
+      const S d_ratio = S(inv_b) * (-adv) * (w1 + w2 * inside);
+      const S d_lp = d_ratio * ratio;
+      // d log pi / d mu_i = (a_i - mu_i) / sigma_i^2;  d log pi / d sigma_i = (a_i - mu_i)^2 / sigma_i^3 - 1 / sigma_i
+      for (int i = 0; i < na; ++i) {
+        const S e = a[i] - m[i];
+        d_mu_(i, j) = d_lp * e / (sigma[i] * sigma[i]);
+        d_sigma[i] += double(d_lp) * (double(e) * double(e) / (double(sigma[i]) * sigma[i] * sigma[i]) - 1.0 / sigma[i]);
+      }
+      // value loss: max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2), or (V - R)^2
+      const S v = values[j], v_old = mb.old_values[j], ret = mb.returns[j];
+      const S vcoef = S(cfg_.value_loss_coef * inv_b);
+      if (cfg_.use_clipped_value_loss) {
+        const S dv = v - v_old;
+        const S vc = v_old + std::clamp(dv, -clip, clip);
+        const S l1 = (v - ret) * (v - ret), l2 = (vc - ret) * (vc - ret);
+        value_loss += double(std::max(l1, l2));
+        const S v_inside = (dv >= -clip && dv <= clip) ? S(1) : S(0);
+        const S u1 = l1 > l2 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
+        const S u2 = l2 > l1 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
+        d_value_[j] = vcoef * (u1 * S(2) * (v - ret) + u2 * S(2) * (vc - ret) * v_inside);
+      } else {
+        value_loss += double((ret - v) * (ret - v));
+        d_value_[j] = vcoef * S(2) * (v - ret);
+      }
+    }
+    part_sums_(0, part) = surrogate;
+    part_sums_(1, part) = value_loss;
+    part_sums_(2, part) = kl;
+  };
+  ThreadPool::instance().run(job);
   double surrogate = 0, value_loss = 0, kl = 0;
   d_sigma_.setZero();
-  const double inv_b = 1.0 / B;
-  for (int j = 0; j < B; ++j) {
-    const S* a = mb.actions.data() + Eigen::Index(j) * na;
-    const S* m = mu + Eigen::Index(j) * na;
-    // KL(old || current), without gradient (rsl_rl adapts the lr with it)
-    kl += double(gaussian_kl(mb.old_mu.data() + Eigen::Index(j) * na, mb.old_sigma.data() + Eigen::Index(j) * na, m,
-                             sigma, na));
-    // clipped surrogate: max(-A r, -A clip(r, 1 - c, 1 + c)), r = exp(log pi - log pi_old)
-    const S lp = gaussian_log_prob(a, m, sigma, na);
-    const S ratio = std::exp(lp - mb.old_log_prob[j]);
-    const S adv = mb.advantages[j];
-    const S s1 = -adv * ratio;
-    const S s2 = -adv * std::clamp(ratio, S(1) - clip, S(1) + clip);
-    surrogate += double(std::max(s1, s2));
-    // d max / d r as torch (a tie splits the gradient); clamp passes it inside [1 - c, 1 + c]
-    const S inside = (ratio >= S(1) - clip && ratio <= S(1) + clip) ? S(1) : S(0);
-    const S w1 = s1 > s2 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
-    const S w2 = s2 > s1 ? S(1) : (s1 == s2 ? S(0.5) : S(0));
-    const S d_ratio = S(inv_b) * (-adv) * (w1 + w2 * inside);
-    const S d_lp = d_ratio * ratio;
-    // d log pi / d mu_i = (a_i - mu_i) / sigma_i^2;  d log pi / d sigma_i = (a_i - mu_i)^2 / sigma_i^3 - 1 / sigma_i
-    for (int i = 0; i < na; ++i) {
-      const S e = a[i] - m[i];
-      d_mu_(i, j) = d_lp * e / (sigma[i] * sigma[i]);
-      d_sigma_[i] += double(d_lp) * (double(e) * double(e) / (double(sigma[i]) * sigma[i] * sigma[i]) - 1.0 / sigma[i]);
-    }
-    // value loss: max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2), or (V - R)^2
-    const S v = values[j], v_old = mb.old_values[j], ret = mb.returns[j];
-    const S vcoef = S(cfg_.value_loss_coef * inv_b);
-    if (cfg_.use_clipped_value_loss) {
-      const S dv = v - v_old;
-      const S vc = v_old + std::clamp(dv, -clip, clip);
-      const S l1 = (v - ret) * (v - ret), l2 = (vc - ret) * (vc - ret);
-      value_loss += double(std::max(l1, l2));
-      const S v_inside = (dv >= -clip && dv <= clip) ? S(1) : S(0);
-      const S u1 = l1 > l2 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
-      const S u2 = l2 > l1 ? S(1) : (l1 == l2 ? S(0.5) : S(0));
-      d_value_[j] = vcoef * (u1 * S(2) * (v - ret) + u2 * S(2) * (vc - ret) * v_inside);
-    } else {
-      value_loss += double((ret - v) * (ret - v));
-      d_value_[j] = vcoef * S(2) * (v - ret);
-    }
+  for (int p = 0; p < threads; ++p) {
+    surrogate += part_sums_(0, p);
+    value_loss += part_sums_(1, p);
+    kl += part_sums_(2, p);
+    for (int i = 0; i < na; ++i) d_sigma_[i] += part_sums_(3 + i, p);
   }
   // entropy bonus: the std is state-independent, so every sample has the same entropy
   const double entropy = double(gaussian_entropy(sigma, na));

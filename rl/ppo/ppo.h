@@ -111,6 +111,7 @@ class Ppo {
   MatX<S> d_mu_;            // num_actions x minibatch
   VecX<S> d_value_;         // minibatch
   VecX<double> d_sigma_;    // num_actions
+  MatX<double> part_sums_;  // (3 + num_actions) x threads: each thread's loss sums (grown once with the pool)
 };
 
 extern template class Ppo<float>;

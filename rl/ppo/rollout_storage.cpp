@@ -1,6 +1,8 @@
 // Rollout buffers: one column per (step, env) sample; minibatches gathered through a permutation.
 #include "rl/ppo/rollout_storage.h"
 
+#include "rl/ppo/parallel.h"
+
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -67,18 +69,24 @@ void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out) c
     throw std::invalid_argument("rl::RolloutStorage::gather: minibatch " + std::to_string(i) + " of " +
                                 std::to_string(num_mini_batches) + " into a buffer of " + std::to_string(out.size));
   const int* idx = indices_.data() + Eigen::Index(i) * size;
-  for (int j = 0; j < size; ++j) {
-    const int k = idx[j];
-    out.obs.col(j) = observations.col(k);
-    if (separate_critic_obs_) out.critic_obs.col(j) = critic_observations.col(k);
-    out.actions.col(j) = actions.col(k);
-    out.old_mu.col(j) = mu.col(k);
-    out.old_sigma.col(j) = sigma.col(k);
-    out.old_log_prob[j] = log_probs[k];
-    out.old_values[j] = values[k];
-    out.returns[j] = returns[k];
-    out.advantages[j] = advantages[k];
-  }
+  // the pool's threads copy a range of the minibatch's samples each
+  auto job = [&](int part, int parts) {
+    int j0, j1;
+    split_range(size, part, parts, j0, j1);
+    for (int j = j0; j < j1; ++j) {
+      const int k = idx[j];
+      out.obs.col(j) = observations.col(k);
+      if (separate_critic_obs_) out.critic_obs.col(j) = critic_observations.col(k);
+      out.actions.col(j) = actions.col(k);
+      out.old_mu.col(j) = mu.col(k);
+      out.old_sigma.col(j) = sigma.col(k);
+      out.old_log_prob[j] = log_probs[k];
+      out.old_values[j] = values[k];
+      out.returns[j] = returns[k];
+      out.advantages[j] = advantages[k];
+    }
+  };
+  ThreadPool::instance().run(job);
 }
 
 template struct Minibatch<float>;
