@@ -112,44 +112,55 @@ void block_closest(int cells, const S* h, const S& z0, const S& sres, const Vec3
     }
 }
 
-// the second face of a concave corner or edge: the closest of the triangles whose face is not
-// coplanar with the first's (n . n1 < cos 5 deg), whose closest point lies farther than
-// kSecondMerge from the first's and above the first's face plane (a concave corner: on a flat or
-// convex patch nothing qualifies, d2 stays 1e30)
+// a further face of a concave corner or edge (slot j >= 1): the closest of the triangles whose face
+// is not coplanar with any of the faces before it (n . n_i < cos 5 deg), whose closest point lies
+// farther than kSecondMerge from theirs and above each of their face planes (a concave corner: on a
+// flat or convex patch nothing qualifies, d2 stays 1e30)
 constexpr double kSecondCos = 0.9961946980917455;  // cos(5 deg)
 constexpr double kSecondMerge = 1e-3;              // m
 constexpr double kSecondAbove = 1e-5;              // m
+// the most slots per sphere (ContactParams::sphere_contacts)
+constexpr int kMaxSphereContacts = 4;
 template <class S>
-Closest<S> second_closest(int ntri, const Closest<S>* tri, const Closest<S>& first) {
-  Closest<S> second{S(1e30), first.p, first.nf};
+Closest<S> next_closest(int ntri, const Closest<S>* tri, const Closest<S>* before, int nbefore) {
+  Closest<S> next{S(1e30), before[0].p, before[0].nf};
   for (int t = 0; t < ntri; ++t) {
-    const Vec3<S> dp = tri[t].p - first.p;
-    const Mask<S> ok = (dot(tri[t].nf, first.nf) < S(kSecondCos)) & (dot(dp, dp) > S(kSecondMerge * kSecondMerge)) &
-                       (dot(dp, first.nf) > S(kSecondAbove));
-    fold_closest(tri[t], ok, second);
+    Mask<S> ok(true);
+    for (int i = 0; i < nbefore; ++i) {
+      const Vec3<S> dp = tri[t].p - before[i].p;
+      ok = ok & (dot(tri[t].nf, before[i].nf) < S(kSecondCos)) & (dot(dp, dp) > S(kSecondMerge * kSecondMerge)) &
+           (dot(dp, before[i].nf) > S(kSecondAbove));
+    }
+    fold_closest(tri[t], ok, next);
   }
-  return second;
+  return next;
 }
 
 template <class S>
 void feature_contact(const Closest<S>& f, const Vec3<S>& q, const Mask<S>& below, const S& r, const S& margin,
                      const S& x0, const S& y0, const S& z0, const S& sx, const S& sy, Contact<S>& out);
 
-// the second slot: the second face's contact while the centre is above the surface (outside the
-// solid every surface point p bounds |c - p| >= r: depth = r - |c - p|); a centre under the
-// surface is the first slot's alone (as with one slot). Where there is no second face (or the
-// centre is under the surface): inactive with depth 0, point 0, normal +z (a cleared slot)
+// the slots after the first: each further face's contact while the centre is above the surface
+// (outside the solid every surface point p bounds |c - p| >= r: depth = r - |c - p|); a centre under
+// the surface is the first slot's alone (as with one slot). Where there is no further face (or the
+// centre is under the surface): inactive with depth 0, point 0, normal +z (a cleared slot); a slot
+// without a face leaves no face for the slots after it either
 template <class S>
-void second_contact(const Closest<S>* tri, int ntri, const Closest<S>& first, const Vec3<S>& q, const Mask<S>& below,
-                    const S& r, const S& margin, const S& x0, const S& y0, const S& z0, const S& sx, const S& sy,
-                    Contact<S>& out) {
-  const Closest<S> second = second_closest(ntri, tri, first);
-  const Mask<S> found = (second.d2 < S(1e29)) & !below;
-  feature_contact(second, q, below, r, margin, x0, y0, z0, sx, sy, out);
-  out.active = out.active & found;
-  out.depth = select(found, out.depth, S(0));
-  out.p = select3(found, out.p, zero3<S>());
-  out.n = select3(found, out.n, Vec3<S>{S(0), S(0), S(1)});
+void further_contacts(const Closest<S>* tri, int ntri, const Closest<S>& first, int n, const Vec3<S>& q,
+                      const Mask<S>& below, const S& r, const S& margin, const S& x0, const S& y0, const S& z0,
+                      const S& sx, const S& sy, Contact<S>* out) {
+  Closest<S> faces[kMaxSphereContacts];
+  faces[0] = first;
+  Mask<S> found = !below;
+  for (int j = 1; j < n; ++j) {
+    faces[j] = next_closest(ntri, tri, faces, j);
+    found = found & (faces[j].d2 < S(1e29));
+    feature_contact(faces[j], q, below, r, margin, x0, y0, z0, sx, sy, out[j]);
+    out[j].active = out[j].active & found;
+    out[j].depth = select(found, out[j].depth, S(0));
+    out[j].p = select3(found, out[j].p, zero3<S>());
+    out[j].n = select3(found, out[j].n, Vec3<S>{S(0), S(0), S(1)});
+  }
 }
 
 // the slot of a closest feature f (block frame at (x0, y0, z0), the centre at q; below: the centre
@@ -196,10 +207,10 @@ int sphere_block_cells(double r, double margin, double res) {
 template <class S>
 void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>& c_in, const S& r, const S& margin,
                                  int n, Contact<S>* out) {
-  if (n < 1 || n > 2 || cells < 1 || cells > kMaxSphereCells)
-    throw std::invalid_argument("sphere_heightfield_contacts: need 1 or 2 contacts and 1.." +
-                                std::to_string(kMaxSphereCells) + " cells, got " + std::to_string(n) + " and " +
-                                std::to_string(cells));
+  if (n < 1 || n > kMaxSphereContacts || cells < 1 || cells > kMaxSphereCells)
+    throw std::invalid_argument("sphere_heightfield_contacts: need 1.." + std::to_string(kMaxSphereContacts) +
+                                " contacts and 1.." + std::to_string(kMaxSphereCells) + " cells, got " +
+                                std::to_string(n) + " and " + std::to_string(cells));
   const double res = hf.res();
   const double inv_res = 1.0 / res;
   // beyond the grid the surface is the border continued: the contact of the centre clamped into
@@ -225,8 +236,7 @@ void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>
   const Mask<S> below = c.z < hf.height(c.x, c.y);
   const S sx = c_in.x - cx, sy = c_in.y - cy;
   feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
-  if (n < 2) return;
-  second_contact(tri, 2 * cells * cells, best, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
+  further_contacts(tri, 2 * cells * cells, best, n, q, below, r, margin, x0, y0, z0, sx, sy, out);
 }
 
 template <class S>
@@ -321,7 +331,7 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
     sphere_heightfield_contacts(hf, ws.sphere_cells[s], X.p, S(m.geom_size[g][0]), sphere_margin(m, p, k, g),
                                 layout.sphere_contacts, out);
     // the first slot always names its body; a further slot only while it touches (the solver
-    // skips bodiless slots: no rows for an absent second face)
+    // skips bodiless slots: no rows for an absent further face)
     for (int j = 0; j < layout.sphere_contacts; ++j) {
       out[j].body = j == 0 || out[j].active ? m.geom_body[g] : -1;
       out[j].geom = g;
@@ -393,10 +403,10 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
 [[gnu::flatten]] void sphere_heightfield_contacts_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c_in,
                                                         const Lane& r, const Lane& margin, int n, Contact<Lane>* out) {
   using S = Lane;
-  if (n < 1 || n > 2 || cells < 1 || cells > kMaxSphereCells)
-    throw std::invalid_argument("sphere_heightfield_contacts_lanes: need 1 or 2 contacts and 1.." +
-                                std::to_string(kMaxSphereCells) + " cells, got " + std::to_string(n) + " and " +
-                                std::to_string(cells));
+  if (n < 1 || n > kMaxSphereContacts || cells < 1 || cells > kMaxSphereCells)
+    throw std::invalid_argument("sphere_heightfield_contacts_lanes: need 1.." + std::to_string(kMaxSphereContacts) +
+                                " contacts and 1.." + std::to_string(kMaxSphereCells) + " cells, got " +
+                                std::to_string(n) + " and " + std::to_string(cells));
   const int nv = cells + 1;
   S h[(kMaxSphereCells + 1) * (kMaxSphereCells + 1)];
   S x0, y0, sres;
@@ -428,8 +438,7 @@ template <> Lane normal_eps<Lane>() { return Lane(normal_eps<float>()); }
   block_closest(cells, h, z0, sres, q, tri, best);
   const S sx = c_in.x - c.x, sy = c_in.y - c.y;
   feature_contact(best, q, below, r, margin, x0, y0, z0, sx, sy, out[0]);
-  if (n < 2) return;
-  second_contact(tri, 2 * cells * cells, best, q, below, r, margin, x0, y0, z0, sx, sy, out[1]);
+  further_contacts(tri, 2 * cells * cells, best, n, q, below, r, margin, x0, y0, z0, sx, sy, out);
 }
 
 void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,

@@ -13,9 +13,10 @@
 //     p     = the closest surface point (on a face, an edge or a vertex: stair edges included).
 //   Exact while the closest point lies within r + margin of c horizontally, i.e. for any contact
 //   with depth <= 2 r + margin.
-//   The second slot of a sphere holds the second face of a concave corner (a foot in a hollow, at the
-//   foot of a stair riser): the closest point of the non-coplanar triangles rising above the first
-//   face (sphere_heightfield_contacts below); it is inactive on a planar or convex patch.
+//   The further slots of a sphere hold the further faces of a concave corner (a foot in a hollow, at
+//   the foot of a stair riser): slot j the closest point of the triangles not coplanar with the faces
+//   of slots 0..j-1 and rising above each of them (sphere_heightfield_contacts below); they are
+//   inactive on a planar or convex patch.
 //   The margin is velocity-aware (ContactParams): margin_s = min(margin + speculative_time |v_c|,
 //   max_margin), |v_c| the speed of the centre from the body velocities in Kinematics::v (filled by
 //   forward_kinematics(m, k, q, v), as sim::step's kinematics stage does; a Kinematics whose v was
@@ -54,12 +55,14 @@ template <class S>
 void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
                                 const S& margin, Contact<S>& out);
 
-// the sphere fast path with n = 1 or 2 contacts: out[0] as sphere_heightfield_contact (the
-// closest point); out[1] the second face of a concave corner or edge: the closest point among the
-// block's triangles whose face normal differs from out[0]'s face by more than 5 degrees, whose
-// closest point lies more than 1 mm from out[0]'s and more than 1e-5 m above out[0]'s face plane
-// (depth, normal and margin as for out[0]), while the centre is above the surface (a centre under
-// it: out[0] alone). On a planar or convex patch nothing qualifies: out[1].active is false. Leaves body and geom; throws std::invalid_argument for another n.
+// the sphere fast path with n = 1 to 4 contacts: out[0] as sphere_heightfield_contact (the
+// closest point); out[j] (j >= 1) a further face of a concave corner or edge: the closest point among
+// the block's triangles whose face normal differs from each of out[0..j)'s faces by more than 5
+// degrees, whose closest point lies more than 1 mm from each of theirs and more than 1e-5 m above each
+// of their face planes (depth, normal and margin as for out[0]), while the centre is above the
+// surface (a centre under it: out[0] alone). On a planar or convex patch nothing qualifies:
+// out[j].active is false (and a slot without a face leaves the later ones inactive). Leaves body and
+// geom; throws std::invalid_argument for another n.
 template <class S>
 void sphere_heightfield_contacts(const Heightfield& hf, int cells, const Vec3<S>& c, const S& r,
                                  const S& margin, int n, Contact<S>* out);

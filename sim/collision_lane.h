@@ -41,7 +41,7 @@ struct LaneCollisionWorkspace {
 // (*hf[l], lane l of c, r, margin) bit for bit (defined in sim/collision.cpp next to the scalar one)
 void sphere_heightfield_contact_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
                                       const Lane& margin, Contact<Lane>& out);
-// the same for n = 1 or 2 contacts: lane l of out[0..n) equals sphere_heightfield_contacts<float>
+// the same for n = 1 to 4 contacts: lane l of out[0..n) equals sphere_heightfield_contacts<float>
 void sphere_heightfield_contacts_lanes(const Heightfield* const* hf, int cells, const Vec3<Lane>& c, const Lane& r,
                                        const Lane& margin, int n, Contact<Lane>* out);
 

@@ -1,8 +1,8 @@
 // Contacts as detection hands them to the solver: fixed slots per env, one mask per slot.
 //
 // Slots: every sphere geom of the Model (ANYmal D: the four feet) owns `sphere_contacts` slots
-// (default 2), filled by the sphere-vs-heightfield fast path: the closest surface point, then the
-// second face of a concave corner or edge (sim/collision.h); the other primitives (boxes, cylinders of the base, thighs,
+// (default 4), filled by the sphere-vs-heightfield fast path: the closest surface point, then the
+// further faces of a concave corner or edge (sim/collision.h); the other primitives (boxes, cylinders of the base, thighs,
 // shanks) share `body_slots` slots, filled by FCL for the shapes that survive the height cull
 // (the base's deepest first, then each body's deepest, then the deepest of the rest: keep_body_slots
 // in sim/collision_fcl.h). The count is fixed per Model so that a SIMD lane type (one lane = one env) can
@@ -46,9 +46,13 @@ struct ContactParams {
   double speculative_time = 0.01;  // s (two 5 ms steps: the speed also changes within a step)
   double max_margin = 0.05;        // m, >= margin
   int body_slots = 8;    // slots shared by the non-sphere primitives, per env
-  // slots per sphere geom: 1 = the closest surface point only; 2 = also the closest point of a
-  // second, non-coplanar face of a concave corner (a foot in a hollow or at a stair riser's foot)
-  int sphere_contacts = 2;
+  // slots per sphere geom (1 to 4): 1 = the closest surface point only; each further slot the
+  // closest point of one more non-coplanar face of a concave corner (a foot in a hollow or at a stair
+  // riser's foot). 4: on level 3 rough ground a foot sphere in a hollow where several facets meet is
+  // held by each of them (the deepest foot over 4e4 / 1e5 random-action env-steps 1.76 / 1.96 cm,
+  // against 2.02 / 1.96 with 3 and 2.03 / 2.53 with 2: tests/sim/robustness_test.cpp); on a plane the
+  // further slots stay empty and cost no solver rows (the same trajectories bit for bit)
+  int sphere_contacts = 4;
 };
 
 // one contact slot

@@ -226,7 +226,7 @@ TEST(DetectContacts, AnymalStandsOnFourFeet) {
   std::vector<Contact<double>> slots(a.layout.nslot);
   sim::detect_contacts(a.m, a.layout, a.p, ws, k, hf, slots.data());
   ASSERT_EQ(a.layout.sphere_geoms.size(), 4u);
-  ASSERT_EQ(a.layout.sphere_contacts, 2);
+  ASSERT_EQ(a.layout.sphere_contacts, 4);
   for (int f = 0; f < 4; ++f) {
     const int s = a.layout.sphere_slot(f);
     EXPECT_TRUE(slots[s].active) << s;
@@ -234,9 +234,11 @@ TEST(DetectContacts, AnymalStandsOnFourFeet) {
     EXPECT_NEAR(slots[s].n.z, 1.0, 1e-12);
     EXPECT_EQ(slots[s].geom, a.layout.sphere_geoms[f]);
     EXPECT_EQ(a.m.body_name[slots[s].body].substr(3), "SHANK");
-    // flat ground has no second face
-    EXPECT_FALSE(slots[s + 1].active) << s + 1;
-    EXPECT_EQ(slots[s + 1].geom, a.layout.sphere_geoms[f]);
+    // flat ground has no further face
+    for (int j = 1; j < a.layout.sphere_contacts; ++j) {
+      EXPECT_FALSE(slots[s + j].active) << s + j;
+      EXPECT_EQ(slots[s + j].geom, a.layout.sphere_geoms[f]);
+    }
   }
   for (int s = a.layout.sphere_slots; s < a.layout.nslot; ++s) {
     EXPECT_FALSE(slots[s].active) << s;
@@ -636,13 +638,57 @@ TEST(SphereFastPath, ConcaveCornerGetsTwoContacts) {
   concave_and_planar<float>(2e-5);
 }
 
-// a NaN centre: both slots inactive; sphere_contacts outside 1..2 is an error
+// a NaN centre: both slots inactive; sphere_contacts outside 1..4 is an error
 TEST(SphereFastPath, SecondContactNanAndBadCount) {
   const Heightfield hf = x_profile([](double x) { return 0.5 * std::fabs(x); });
   const std::array<Contact<double>, 2> out = two_contacts<double>(hf, {std::nan(""), 0.0, 0.03});
   EXPECT_FALSE(out[0].active);
   EXPECT_FALSE(out[1].active);
-  Contact<double> c[3];
-  EXPECT_THROW(sim::sphere_heightfield_contacts(hf, 3, Vec3<double>{0.0, 0.0, 0.03}, kR, 0.01, 3, c),
-               std::invalid_argument);
+  Contact<double> c[5];
+  for (int n : {0, 5})
+    EXPECT_THROW(sim::sphere_heightfield_contacts(hf, 3, Vec3<double>{0.0, 0.0, 0.03}, kR, 0.01, n, c),
+                 std::invalid_argument)
+        << n;
+}
+
+// a pyramid pit (z = 0.5 (|x| + |y|): four planar faces meet at the origin): a sphere pressed 4 mm
+// into all four gets four active contacts with the four face normals and equal depths; the first two
+// slots are those of two contacts per sphere, bit for bit; with three slots the first three
+template <class S>
+void pit_contacts(double tol) {
+  std::vector<float> h(21 * 21);
+  for (int j = 0; j < 21; ++j)
+    for (int i = 0; i < 21; ++i) h[j * 21 + i] = float(0.5 * (std::fabs(-1.0 + 0.1 * i) + std::fabs(-1.0 + 0.1 * j)));
+  const Heightfield pit(21, 21, 0.1, -1.0, -1.0, h);
+  const double s = std::sqrt(1.5);  // |(0.5, 0.5, 1)|: each face's distance scale
+  const Vec3<S> c{S(0), S(0), S((kR - 0.004) * s)};
+  const int cells = sim::sphere_block_cells(kR, 0.05, pit.res());
+  Contact<S> four[4], two[2], three[3];
+  sim::sphere_heightfield_contacts(pit, cells, c, S(kR), S(0.01), 4, four);
+  sim::sphere_heightfield_contacts(pit, cells, c, S(kR), S(0.01), 2, two);
+  sim::sphere_heightfield_contacts(pit, cells, c, S(kR), S(0.01), 3, three);
+  int quadrants = 0;
+  for (int j = 0; j < 4; ++j) {
+    ASSERT_TRUE(four[j].active) << j;
+    EXPECT_NEAR(double(four[j].depth), 0.004, tol) << j;
+    // the normal of the face under quadrant (sx, sy) is (-0.5 sx, -0.5 sy, 1) / s
+    const double nx = double(four[j].n.x) * s, ny = double(four[j].n.y) * s;
+    EXPECT_NEAR(std::fabs(nx), 0.5, tol) << j;
+    EXPECT_NEAR(std::fabs(ny), 0.5, tol) << j;
+    EXPECT_NEAR(double(four[j].n.z) * s, 1.0, tol) << j;
+    quadrants |= 1 << ((nx > 0) + 2 * (ny > 0));
+  }
+  EXPECT_EQ(quadrants, 15);  // one contact on each face
+  for (int j = 0; j < 2; ++j) EXPECT_EQ(two[j].depth, four[j].depth) << j;
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(three[j].n.x, four[j].n.x) << j;
+  // on flat ground the further slots stay inactive
+  const Heightfield flat = x_profile([](double) { return 0.0; });
+  sim::sphere_heightfield_contacts(flat, cells, Vec3<S>{S(0.03), S(0.02), S(kR - 0.004)}, S(kR), S(0.01), 4, four);
+  EXPECT_TRUE(four[0].active);
+  for (int j = 1; j < 4; ++j) EXPECT_FALSE(four[j].active) << j;
+}
+
+TEST(SphereFastPath, PyramidPitGetsFourContacts) {
+  pit_contacts<double>(1e-6);
+  pit_contacts<float>(2e-5);
 }

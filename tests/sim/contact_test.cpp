@@ -16,11 +16,11 @@ TEST(ContactLayout, AnymalFeetFirst) {
     EXPECT_NE(m.body_name[m.geom_body[g]].find("SHANK"), std::string::npos) << m.geom_name[g];
   }
   EXPECT_LT(lay.sphere_geoms[0], lay.sphere_geoms[3]);
-  // two slots per sphere by default (the closest point, a concave corner's second face)
-  EXPECT_EQ(lay.sphere_contacts, 2);
-  EXPECT_EQ(lay.sphere_slots, 8);
-  EXPECT_EQ(lay.sphere_slot(1, 1), 3);
-  EXPECT_EQ(lay.nslot, 14);
+  // four slots per sphere by default (the closest point, a concave corner's further faces)
+  EXPECT_EQ(lay.sphere_contacts, 4);
+  EXPECT_EQ(lay.sphere_slots, 16);
+  EXPECT_EQ(lay.sphere_slot(1, 1), 5);
+  EXPECT_EQ(lay.nslot, 22);
   p.sphere_contacts = 1;
   const sim::ContactLayout one(m, p);
   EXPECT_EQ(one.sphere_slots, 4);
@@ -37,7 +37,7 @@ TEST(ContactLayout, RejectsBadParams) {
   p.margin = -0.1;
   EXPECT_THROW(sim::ContactLayout(m, p), std::invalid_argument);
   p.margin = 0.01;
-  for (int n : {0, 3}) {
+  for (int n : {0, 5}) {
     p.sphere_contacts = n;
     EXPECT_THROW(sim::ContactLayout(m, p), std::invalid_argument) << n;
   }

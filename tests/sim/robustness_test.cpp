@@ -152,8 +152,12 @@ TEST(Robustness, RandomActionsSlopeUp) { random_actions(terrain::TerrainType::Sl
 TEST(Robustness, RandomActionsStairsUp) { random_actions(terrain::TerrainType::StairsUp, true); }
 TEST(Robustness, RandomActionsStairsDown) { random_actions(terrain::TerrainType::StairsDown, false); }
 TEST(Robustness, RandomActionsSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, false); }
-TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Rough, false); }
+TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Rough, true); }
 
+// Four contact slots per foot (ContactParams::sphere_contacts 4, 17 Dec session 5): rough's deepest
+// foot 1.76 cm at the default 4e4 env-steps and 1.96 cm at 1e5 (HERD_ROBUSTNESS_FULL=1; with 3 slots
+// 2.02 and 1.96), so rough is checked above; stairs_down 2.49 and slope_down 2.14 cm at 1e5, the same
+// with 2, 3 or 4 slots (their deep events are not a missing face: not investigated further).
 // Two contact slots per foot (ContactParams::sphere_contacts 2: a concave corner's second face,
 // sim/collision.h), measured at the default 4e4 env-steps (17:25 UTC): deepest foot flat 0.97 cm,
 // slope_up 1.02, stairs_up 1.39, slope_down 0.97, stairs_down 2.60, rough 2.03; at 1e5
@@ -174,7 +178,6 @@ TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Roug
 // StandMujoco.DISABLED_RoughWedgedFoot). Not fixed.
 TEST(Robustness, DISABLED_FootDepthStairsDown) { random_actions(terrain::TerrainType::StairsDown, true); }
 TEST(Robustness, DISABLED_FootDepthSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, true); }
-TEST(Robustness, DISABLED_FootDepthRough) { random_actions(terrain::TerrainType::Rough, true); }
 
 // dropped upside down (rolled by pi) on flat and rough ground: no crash, finite, every one fallen
 TEST(Robustness, OnItsBack) {

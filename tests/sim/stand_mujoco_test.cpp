@@ -227,6 +227,7 @@ TEST(StandMujoco, RoughLevel3) {
 // cannot wedge a foot between two facets. Needs more than one contact slot per foot.
 // With two slots per foot (the second face of a concave corner, 17:26 UTC): unchanged, Herd 0.4684 m
 // vs MuJoCo (Coulomb) 0.4901 m, defaults 0.4797 m: the second face alone does not hold this foot.
+// With three or four slots per foot (4, the default since 17 Dec, session 5): unchanged, 0.4684 m.
 TEST(StandMujoco, DISABLED_RoughWedgedFoot) { rough_drop(3, Spot{0.0, 0.0}, true); }
 
 // level 2 and 3 stairs, up and down: on the platform, and half on the first step edge (base over the
