@@ -57,6 +57,9 @@ struct LocomotionImpl {
   bool air_policy_step;  // cfg.air_time_mode == "policy_step", read once
   double penalty_k = 1.0;  // the cost terms' curriculum factor (set by the trainer)
   sim::ThreadPool pool;  // rewards, resets and observations per env
+  const sim::Model* model;
+  std::array<int, 4> foot_geoms;                // LF, RF, LH, RH sphere geoms (feet_slide)
+  std::vector<sim::Kinematics<double>> kin;     // per pool part: the feet_slide term's kinematics
   Physics phys;
   terrain::HeightScan scan;
   std::vector<double> q_default;
@@ -69,7 +72,8 @@ struct LocomotionImpl {
   LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
                  uint64_t sd, TaskSource& src, int threads)
       : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), seed(sd),
-        air_policy_step(c.air_time_mode == "policy_step"), pool(std::max(1, threads)),
+        air_policy_step(c.air_time_mode == "policy_step"), pool(std::max(1, threads)), model(&m),
+        foot_geoms(robot::anymal_d_foot_geoms(m)), kin(size_t(pool.size()), sim::Kinematics<double>(m)),
         phys(m, c, num_envs, threads, first_field(t).res()),
         q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
         rew(num_envs), targets(size_t(num_envs) * kNumActions), done(num_envs), timeout(num_envs),
@@ -157,7 +161,7 @@ struct LocomotionImpl {
   }
 
   // env e after the physics step: rewards, flags, trace
-  void score_env(int e, const float* a) {
+  void score_env(int part, int e, const float* a) {
     EnvBook& b = book[e];
     b.length += 1;
     const float* q = phys.q(e);
@@ -177,6 +181,14 @@ struct LocomotionImpl {
       in.last_action[j] = b.last_action[j];
     }
     in.collisions = phys.collisions(e);
+    if (cfg.rewards.feet_slide != 0.0) {
+      double qd[7 + kNumActions], vd[6 + kNumActions];
+      std::copy(q, q + 7 + kNumActions, qd);
+      std::copy(v, v + 6 + kNumActions, vd);
+      const std::array<double, 4> speed = foot_speeds_xy(*model, foot_geoms, kin[size_t(part)], qd, vd);
+      const std::array<bool, 4> contact = phys.foot_contact(e);
+      for (int f = 0; f < 4; ++f) in.feet_slide += contact[f] ? speed[f] : 0.0;
+    }
     in.penalty_scale = penalty_k;
     if (air_policy_step)
       in.air_time_sum = b.feet.update(phys.foot_contact(e), float(dt()), cfg.air_time_target);
@@ -281,9 +293,10 @@ void Locomotion::step(const float* actions) {
             float(I.q_default[j] + I.cfg.action_scale * double(actions[size_t(e) * kNumActions + j]));
   });
   I.phys.step(I.targets.data());
-  I.parallel([&](int lo, int hi) {
-    for (int e = lo; e < hi; ++e) I.score_env(e, actions + size_t(e) * kNumActions);
-  });
+  auto score = [&](int part, int lo, int hi) {
+    for (int e = lo; e < hi; ++e) I.score_env(part, e, actions + size_t(e) * kNumActions);
+  };
+  I.pool.run(I.n, score);
   // serial: record the finished episodes, draw their next tasks (the TaskSource is not thread-safe),
   // reset them (the physics' per-env set-up is not thread-safe), push the others when due
   I.finished.clear();

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/kinematics.h"
 #include "sim/model.h"
 #include "terrain/layout.h"
 
@@ -50,11 +51,13 @@ struct RewardWeights {
   // not in the paper's table: legged_gym's ANYmal flat "orientation" (-5) / IsaacLab's
   // flat_orientation_l2; 0 (off) by default
   double flat_orientation = 0.0;     // -|g_xy|^2 (projected gravity in the base frame)
+  // not in the paper's table: IsaacLab's feet_slide (its humanoid tasks), 0 (off) by default
+  double feet_slide = 0.0;           // -sum over feet in contact of |v_xy| of the foot centre (m/s)
 };
 
 enum RewardTerm {
   kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate,
-  kCollisions, kFeetAirTime, kFlatOrientation, kNumRewardTerms
+  kCollisions, kFeetAirTime, kFlatOrientation, kFeetSlide, kNumRewardTerms
 };
 // the config key and log name of a term (IsaacLab's spelling where it has the term)
 const char* reward_term_name(int term);
@@ -160,11 +163,16 @@ struct RewardInput {
   std::array<double, 12> joint_acc{}, joint_vel{}, joint_torque{}, action{}, last_action{};
   int collisions = 0;                          // thigh/shank bodies in contact
   double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
+  double feet_slide = 0.0;                     // sum over feet in contact of |v_xy| of the foot centre, m/s
   double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
 // out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms)
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out);
+// |v_xy| (world) of each foot sphere's centre, LF, RF, LH, RH (foot_geoms, robot::anymal_d_foot_geoms),
+// from q and v (sim's conventions) through forward kinematics into k: the feet_slide term's speeds
+std::array<double, 4> foot_speeds_xy(const sim::Model& m, const std::array<int, 4>& foot_geoms,
+                                     sim::Kinematics<double>& k, const double* q, const double* v);
 // the cost terms' factor at PPO iteration i: penalty_scale_start^(penalty_scale_rate^i)
 double penalty_scale(const LocomotionConfig& c, int64_t iteration);
 

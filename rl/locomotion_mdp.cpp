@@ -13,7 +13,7 @@ const char* reward_term_name(int term) {
                                                "ang_vel_xy_l2",        "dof_acc_l2",          "dof_vel_l2",
                                                "dof_torques_l2",
                                                "action_rate_l2",       "undesired_contacts",  "feet_air_time",
-                                               "flat_orientation_l2"};
+                                               "flat_orientation_l2",  "feet_slide"};
   if (term < 0 || term >= kNumRewardTerms) throw std::out_of_range("reward term " + std::to_string(term));
   return names[term];
 }
@@ -50,7 +50,7 @@ void validate(const LocomotionConfig& c) {
     throw std::invalid_argument("env.physics = '" + c.physics + "': must be 'engine' or 'scalar'");
   const RewardWeights& w = c.rewards;
   for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_acc, w.joint_vel, w.joint_torque,
-                   w.action_rate, w.collisions, w.feet_air_time, w.flat_orientation})
+                   w.action_rate, w.collisions, w.feet_air_time, w.flat_orientation, w.feet_slide})
     require(std::isfinite(x), "rewards.<weight>", x, "every weight must be finite");
   const ObsNoise& n = c.noise;
   for (double x : {n.lin_vel, n.ang_vel, n.gravity, n.joint_pos, n.joint_vel, n.height})
@@ -115,11 +115,27 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kCollisions] = -w.collisions * in.collisions;
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
   out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
+  out[kFeetSlide] = -w.feet_slide * in.feet_slide;
   // every term but the two tracking terms is a cost under the curriculum factor
   for (int k = 0; k < kNumRewardTerms; ++k) {
     out[k] *= dt;
     if (k != kTrackLinVelXy && k != kTrackAngVelZ) out[k] *= in.penalty_scale;
   }
+}
+
+std::array<double, 4> foot_speeds_xy(const sim::Model& m, const std::array<int, 4>& foot_geoms,
+                                     sim::Kinematics<double>& k, const double* q, const double* v) {
+  sim::forward_kinematics(m, k, q, v);
+  std::array<double, 4> out{};
+  for (int f = 0; f < 4; ++f) {
+    const int g = foot_geoms[f], b = m.geom_body[g];
+    // v_c = R (v_lin + w x r): the centre r of the body's material point, spatial velocity in the body frame
+    const sim::Motion<double>& vb = k.v[b];
+    const sim::Vec3<double> r{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]};
+    const sim::Vec3<double> vc = k.X_world[b].R * (vb.lin + sim::cross(vb.ang, r));
+    out[f] = std::hypot(vc.x, vc.y);
+  }
+  return out;
 }
 
 double penalty_scale(const LocomotionConfig& c, int64_t iteration) {

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "rl/locomotion.h"
+#include "robot/anymal_d.h"
+#include "sim/kinematics.h"
 
 namespace {
 
@@ -141,7 +143,9 @@ TEST(LocomotionMdp, PenaltyTerms) {
 TEST(LocomotionMdp, PenaltyScaleMultipliesTheCostTermsOnly) {
   rl::LocomotionConfig c;
   c.rewards.flat_orientation = 5.0;
+  c.rewards.feet_slide = 0.1;
   rl::RewardInput in = zero_input();
+  in.feet_slide = 0.4;
   in.command = {1.0, 0.0, 0.2};
   in.lin_vel_b = {0.7, 0.1, 0.5};
   in.ang_vel_b = {0.3, -0.4, 0.1};
@@ -200,6 +204,51 @@ TEST(LocomotionMdp, FlatOrientationIsOffByDefaultAndPenalizesTilt) {
   in.gravity_b = {0.0, 0.0, -1.0};  // upright: no penalty
   rl::reward_terms(c, in, 0.02, r);
   EXPECT_DOUBLE_EQ(r[rl::kFlatOrientation], 0.0);
+}
+
+TEST(LocomotionMdp, FeetSlideIsOffByDefaultAndPenalizesTheSpeedOfFeetInContact) {
+  rl::LocomotionConfig c;
+  rl::RewardInput in = zero_input();
+  in.feet_slide = 1.5;  // m/s summed over the feet in contact
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFeetSlide], 0.0);  // not in the paper's table
+  c.rewards.feet_slide = 0.25;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFeetSlide], -0.25 * 1.5 * 0.02);
+  EXPECT_STREQ(rl::reward_term_name(rl::kFeetSlide), "feet_slide");  // IsaacLab's name
+}
+
+// the feet's x-y speeds from forward kinematics: a base translating at (1, 0.5, 0.3) moves every foot
+// at |(1, 0.5)|; a yaw rate of 2 rad/s moves each foot at 2 |r_xy| (r from the base origin); a joint
+// velocity moves only its own leg's foot
+TEST(LocomotionMdp, FootSpeedsXyFromKinematics) {
+  const sim::Model m = robot::load_anymal_d();
+  const std::array<int, 4> feet = robot::anymal_d_foot_geoms(m);
+  sim::Kinematics<double> k(m);
+  std::vector<double> q(size_t(m.nq), 0.0), v(size_t(m.nv), 0.0);
+  q[2] = 0.6;
+  q[3] = 1.0;
+  const std::vector<double> qj = robot::anymal_d_default_joint_angles(m);
+  for (int j = 0; j < 12; ++j) q[7 + j] = qj[j];
+  v[0] = 1.0, v[1] = 0.5, v[2] = 0.3;
+  std::array<double, 4> s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  for (int f = 0; f < 4; ++f) EXPECT_NEAR(s[f], std::hypot(1.0, 0.5), 1e-12) << f;
+  v[0] = v[1] = v[2] = 0.0;
+  v[5] = 2.0;
+  s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  const std::vector<sim::Pose<double>> X = sim::body_poses(m, q);
+  for (int f = 0; f < 4; ++f) {
+    const int g = feet[f];
+    const sim::Vec3<double> r{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]};
+    const sim::Vec3<double> c = X[m.geom_body[g]].R * r + X[m.geom_body[g]].p;
+    EXPECT_NEAR(s[f], 2.0 * std::hypot(c.x, c.y), 1e-12) << f;
+  }
+  v[5] = 0.0;
+  v[6 + 1] = 3.0;  // LF_HFE
+  s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  EXPECT_GT(s[0], 0.1);
+  for (int f = 1; f < 4; ++f) EXPECT_EQ(s[f], 0.0) << f;
 }
 
 TEST(LocomotionMdp, AirTimeRewardOnTouchdownOnlyWhenMoving) {

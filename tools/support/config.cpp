@@ -77,6 +77,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
     v.field(rl::reward_term_name(rl::kCollisions), w.collisions);
     v.field(rl::reward_term_name(rl::kFeetAirTime), w.feet_air_time);
     v.field(rl::reward_term_name(rl::kFlatOrientation), w.flat_orientation);
+    v.field(rl::reward_term_name(rl::kFeetSlide), w.feet_slide);
   });
   v.section("noise", [&] {
     rl::ObsNoise& n = c.noise;
