@@ -41,8 +41,16 @@ env:
     # 0.5-1.0 m/s) but the deterministic policy fell in 25% of those episodes (64 per bin), nearly all
     # by stubbing a foot at high friction (survival at 0.5-1.0 m/s: 100% with mu 0.5, 58% with 1.0,
     # 30% with 1.25); with 4 it lifts its feet: survival 94.9% at 0.5-1.0 and 96.9% at 1.0-1.5 m/s
-    # (herd eval, 256 episodes per bin; 93.8-98.4% at 0.5-1.0 over five seeds of 64)
+    # (herd eval, 256 episodes per bin; 93.8-98.4% at 0.5-1.0 over five seeds of 64; session 4's run:
+    # since PPO's per-thread gradient sums the same recipe gives 93.8% and 96.1%)
     feet_air_time: 4.0
+    # tried against this recipe (17 Dec, session 5; 4096 x 300, herd eval 256 episodes, alive at 0.5-1.0 /
+    # 1.0-1.5 m/s; this recipe: 93.8% / 96.1%): air time 6: 84.4 / 98.8% (0-0.5 m/s: 64%);
+    # undesired_contacts 1.0 (legged_gym's): 61.7 / 94.9%; ppo.entropy_coef 0.01: 75.4 / 98.4%;
+    # feet_slide 0.25 (IsaacLab's, off by default): 81.6 / 100%. The falls at 0.5-1.0 m/s are slow (0.5-1 s)
+    # forward-left collapses, the base from 0.58 to 0.36 m while v_x overshoots the command (1.2-1.5
+    # against 0.6-1.0 m/s) and the base yaws left; alive by friction (128 episodes each) 100% at mu 0.5,
+    # 94.5% at 0.8, 90.6% at 1.0, 88.3% at 1.25
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
   # Hwangbo et al. 2019's cost curriculum (rl/locomotion.h): every cost term and the air time times
