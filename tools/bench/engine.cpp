@@ -10,7 +10,8 @@
 //   policy step of the task's physics).
 // BM_ContactsOff/<envs>/<threads>: contacts = false (no detection, no solve).
 // BM_SphereContacts/<scene>/<k>: as BM_Engine/<scene>/4096/1 with ContactParams::sphere_contacts = k
-//   (1: the closest point per foot only; 2, the default: also a concave corner's second face).
+//   (1: the closest point per foot only; 2: also a concave corner's second face; 4, the default: up
+//   to three further faces).
 // BM_Profile/<scene>: 4096 envs, 1 thread, EngineConfig::profile: each stage's share (%) of the step
 //   (actuation, kinematics, contacts, mass, bias, solve, integrate, outputs) and the wall ns per env
 //   physics step; the process CPU time of the row gives the absolute cost (shares x CPU / steps).
@@ -144,7 +145,7 @@ void BM_SphereContacts(benchmark::State& state) {
   state.SetLabel(scene_name(scene));
 }
 BENCHMARK(BM_SphereContacts)
-    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {1, 2, 4}})
     ->UseRealTime()
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
