@@ -121,18 +121,22 @@ constexpr double kSecondMerge = 1e-3;              // m
 constexpr double kSecondAbove = 1e-5;              // m
 // the most slots per sphere (ContactParams::sphere_contacts)
 constexpr int kMaxSphereContacts = 4;
+// ok[t] &= "triangle t may follow face": not coplanar with it, its closest point farther than
+// kSecondMerge from the face's and above the face's plane (each slot narrows the candidates once)
 template <class S>
-Closest<S> next_closest(int ntri, const Closest<S>* tri, const Closest<S>* before, int nbefore) {
-  Closest<S> next{S(1e30), before[0].p, before[0].nf};
+void narrow_candidates(int ntri, const Closest<S>* tri, const Closest<S>& face, Mask<S>* ok) {
   for (int t = 0; t < ntri; ++t) {
-    Mask<S> ok(true);
-    for (int i = 0; i < nbefore; ++i) {
-      const Vec3<S> dp = tri[t].p - before[i].p;
-      ok = ok & (dot(tri[t].nf, before[i].nf) < S(kSecondCos)) & (dot(dp, dp) > S(kSecondMerge * kSecondMerge)) &
-           (dot(dp, before[i].nf) > S(kSecondAbove));
-    }
-    fold_closest(tri[t], ok, next);
+    const Vec3<S> dp = tri[t].p - face.p;
+    ok[t] = ok[t] & (dot(tri[t].nf, face.nf) < S(kSecondCos)) & (dot(dp, dp) > S(kSecondMerge * kSecondMerge)) &
+            (dot(dp, face.nf) > S(kSecondAbove));
   }
+}
+
+// the closest of the candidate triangles (d2 1e30 where there is none)
+template <class S>
+Closest<S> next_closest(int ntri, const Closest<S>* tri, const Mask<S>* ok, const Closest<S>& first) {
+  Closest<S> next{S(1e30), first.p, first.nf};
+  for (int t = 0; t < ntri; ++t) fold_closest(tri[t], ok[t], next);
   return next;
 }
 
@@ -149,13 +153,15 @@ template <class S>
 void further_contacts(const Closest<S>* tri, int ntri, const Closest<S>& first, int n, const Vec3<S>& q,
                       const Mask<S>& below, const S& r, const S& margin, const S& x0, const S& y0, const S& z0,
                       const S& sx, const S& sy, Contact<S>* out) {
-  Closest<S> faces[kMaxSphereContacts];
-  faces[0] = first;
+  Mask<S> ok[2 * kMaxSphereCells * kMaxSphereCells];
+  for (int t = 0; t < ntri; ++t) ok[t] = Mask<S>(true);
+  Closest<S> face = first;
   Mask<S> found = !below;
   for (int j = 1; j < n; ++j) {
-    faces[j] = next_closest(ntri, tri, faces, j);
-    found = found & (faces[j].d2 < S(1e29));
-    feature_contact(faces[j], q, below, r, margin, x0, y0, z0, sx, sy, out[j]);
+    narrow_candidates(ntri, tri, face, ok);
+    face = next_closest(ntri, tri, ok, first);
+    found = found & (face.d2 < S(1e29));
+    feature_contact(face, q, below, r, margin, x0, y0, z0, sx, sy, out[j]);
     out[j].active = out[j].active & found;
     out[j].depth = select(found, out[j].depth, S(0));
     out[j].p = select3(found, out[j].p, zero3<S>());
