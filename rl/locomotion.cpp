@@ -326,9 +326,10 @@ void Locomotion::step(const float* actions) {
 
 std::string Locomotion::save_state() const {
   const LocomotionImpl& I = *impl_;
-  std::string out = "HERDLOCO3";
+  std::string out = "HERDLOCO4";
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
-  const int32_t hdr[2] = {I.n, I.nobs};
+  // format 4: the reward-term count and the per-env record size follow the sizes (format 3 had neither)
+  const int32_t hdr[4] = {I.n, I.nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))};
   put(hdr, sizeof hdr);
   put(I.book.data(), I.book.size() * sizeof(EnvBook));
   put(I.obs.data(), I.obs.size() * sizeof(float));
@@ -346,13 +347,21 @@ void Locomotion::load_state(const std::string& blob) {
   };
   char magic[9];
   get(magic, 9);
-  if (std::memcmp(magic, "HERDLOCO3", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
-  int32_t hdr[2];
+  if (std::memcmp(magic, "HERDLOCO3", 9) == 0)
+    throw std::runtime_error("locomotion state: format 3, written by a Herd before the feet_slide reward term "
+                             "and four foot contact slots (17 Dec); this build reads format 4: start a new run, "
+                             "or resume with the Herd that wrote it");
+  if (std::memcmp(magic, "HERDLOCO4", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
+  int32_t hdr[4];
   get(hdr, sizeof hdr);
   if (hdr[0] != I.n || hdr[1] != I.nobs)
     throw std::runtime_error("locomotion state: saved for " + std::to_string(hdr[0]) + " envs x " +
                              std::to_string(hdr[1]) + " observations, this task has " + std::to_string(I.n) + " x " +
                              std::to_string(I.nobs));
+  if (hdr[2] != kNumRewardTerms || hdr[3] != int32_t(sizeof(EnvBook)))
+    throw std::runtime_error("locomotion state: saved with " + std::to_string(hdr[2]) + " reward terms and " +
+                             std::to_string(hdr[3]) + "-byte env records, this build has " +
+                             std::to_string(kNumRewardTerms) + " and " + std::to_string(sizeof(EnvBook)));
   std::vector<EnvBook> book(I.n);
   std::vector<float> obs(I.obs.size());
   get(book.data(), book.size() * sizeof(EnvBook));

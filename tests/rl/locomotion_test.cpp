@@ -248,6 +248,23 @@ void saved_state_continues_exactly(const char* physics) {
   rl::Locomotion other(c, world().model, world().terrain, 3, 1, src);
   EXPECT_THROW(other.load_state(a.save_state()), std::runtime_error);
   EXPECT_THROW(b.load_state("garbage"), std::runtime_error);
+  // an older format, or another reward-term count, is refused with its reason
+  std::string blob = a.save_state();
+  blob[8] = '3';
+  try {
+    b.load_state(blob);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("format 3"), std::string::npos) << e.what();
+  }
+  blob = a.save_state();
+  blob[9 + 8] = char(rl::kNumRewardTerms - 1);  // hdr[2], little-endian
+  try {
+    b.load_state(blob);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("reward terms"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Locomotion, HeightScanObservation) {
