@@ -181,17 +181,17 @@ struct LocomotionImpl {
       in.last_action[j] = b.last_action[j];
     }
     in.collisions = phys.collisions(e);
+    const std::array<bool, 4> contact = phys.foot_contact(e);
     if (cfg.rewards.feet_slide != 0.0) {
       double qd[7 + kNumActions], vd[6 + kNumActions];
       std::copy(q, q + 7 + kNumActions, qd);
       std::copy(v, v + 6 + kNumActions, vd);
       const std::array<double, 4> speed = foot_speeds_xy(*model, foot_geoms, kin[size_t(part)], qd, vd);
-      const std::array<bool, 4> contact = phys.foot_contact(e);
       for (int f = 0; f < 4; ++f) in.feet_slide += contact[f] ? speed[f] : 0.0;
     }
     in.penalty_scale = penalty_k;
     if (air_policy_step)
-      in.air_time_sum = b.feet.update(phys.foot_contact(e), float(dt()), cfg.air_time_target);
+      in.air_time_sum = b.feet.update(contact, float(dt()), cfg.air_time_target);
     else
       in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;
     std::array<double, kNumRewardTerms> r;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rl/locomotion.h"
+#include "sim/collision.h"
 
 namespace rl {
 
@@ -128,11 +129,8 @@ std::array<double, 4> foot_speeds_xy(const sim::Model& m, const std::array<int, 
   sim::forward_kinematics(m, k, q, v);
   std::array<double, 4> out{};
   for (int f = 0; f < 4; ++f) {
-    const int g = foot_geoms[f], b = m.geom_body[g];
-    // v_c = R (v_lin + w x r): the centre r of the body's material point, spatial velocity in the body frame
-    const sim::Motion<double>& vb = k.v[b];
-    const sim::Vec3<double> r{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]};
-    const sim::Vec3<double> vc = k.X_world[b].R * (vb.lin + sim::cross(vb.ang, r));
+    const int g = foot_geoms[f];
+    const sim::Vec3<double> vc = k.X_world[m.geom_body[g]].R * sim::geom_centre_velocity(m, k, g);
     out[f] = std::hypot(vc.x, vc.y);
   }
   return out;

@@ -119,8 +119,6 @@ void block_closest(int cells, const S* h, const S& z0, const S& sres, const Vec3
 constexpr double kSecondCos = 0.9961946980917455;  // cos(5 deg)
 constexpr double kSecondMerge = 1e-3;              // m
 constexpr double kSecondAbove = 1e-5;              // m
-// the most slots per sphere (ContactParams::sphere_contacts)
-constexpr int kMaxSphereContacts = 4;
 // ok[t] &= "triangle t may follow face": not coplanar with it, its closest point farther than
 // kSecondMerge from the face's and above the face's plane (each slot narrows the candidates once)
 template <class S>
@@ -252,11 +250,17 @@ void sphere_heightfield_contact(const Heightfield& hf, int cells, const Vec3<S>&
 }
 
 template <class S>
-S sphere_margin(const Model& m, const ContactParams& p, const Kinematics<S>& k, int g) {
-  // centre velocity in the body frame: v_lin + omega x r (Featherstone 2008, 2.2); |.| is frame-free
+Vec3<S> geom_centre_velocity(const Model& m, const Kinematics<S>& k, int g) {
+  // v_lin + omega x r (Featherstone 2008, 2.2), the body's spatial velocity in its own frame
   const Motion<S>& v = k.v[m.geom_body[g]];
   const Vec3<S> r{S(m.geom_pos[g][0]), S(m.geom_pos[g][1]), S(m.geom_pos[g][2])};
-  const Vec3<S> vc = v.lin + cross(v.ang, r);
+  return v.lin + cross(v.ang, r);
+}
+
+template <class S>
+S sphere_margin(const Model& m, const ContactParams& p, const Kinematics<S>& k, int g) {
+  // |.| of the centre velocity is frame-free
+  const Vec3<S> vc = geom_centre_velocity(m, k, g);
   return min(S(p.margin) + S(p.speculative_time) * sqrt(dot(vc, vc)), S(p.max_margin));
 }
 
@@ -388,6 +392,8 @@ template void sphere_heightfield_contact<double>(const Heightfield&, int, const 
                                                  const double&, Contact<double>&);
 template void sphere_heightfield_contact<float>(const Heightfield&, int, const Vec3<float>&, const float&,
                                                 const float&, Contact<float>&);
+template Vec3<double> geom_centre_velocity<double>(const Model&, const Kinematics<double>&, int);
+template Vec3<float> geom_centre_velocity<float>(const Model&, const Kinematics<float>&, int);
 template double sphere_margin<double>(const Model&, const ContactParams&, const Kinematics<double>&, int);
 template float sphere_margin<float>(const Model&, const ContactParams&, const Kinematics<float>&, int);
 template Pose<double> geom_pose<double>(const Model&, const Kinematics<double>&, int);

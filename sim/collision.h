@@ -104,6 +104,11 @@ void detect_contacts(const Model& m, const ContactLayout& layout, const ContactP
                      CollisionWorkspace& ws, const Kinematics<S>& k, const Heightfield& hf,
                      Contact<S>* slots);
 
+// velocity of geom g's centre in its body's frame, from the body velocities in k.v
+// (forward_kinematics(m, k, q, v)); R_world of the body turns it into the world frame
+template <class S>
+Vec3<S> geom_centre_velocity(const Model& m, const Kinematics<S>& k, int g);
+
 // the velocity-aware margin of sphere geom g (see the top of this file):
 // min(margin + speculative_time |v_centre|, max_margin), the centre's velocity from k.v
 template <class S>

@@ -37,6 +37,9 @@ inline void for_each_body(int b, F&& f) {
 }
 
 // detection settings (part of the simulation config)
+// the most slots per sphere geom (ContactParams::sphere_contacts)
+inline constexpr int kMaxSphereContacts = 4;
+
 struct ContactParams {
   double margin = 0.01;  // m: contacts are generated while the gap is below this (speculative)
   // velocity-aware speculative margin of the sphere slots (feet): a sphere whose centre moves at

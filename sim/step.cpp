@@ -31,7 +31,8 @@ void check_sim_params(const SimParams& sp) {
   require(std::isfinite(sp.contact.max_margin) && sp.contact.max_margin >= sp.contact.margin, "contact.max_margin",
           sp.contact.max_margin, "must be >= contact.margin");
   require(sp.contact.body_slots >= 0, "contact.body_slots", sp.contact.body_slots, "must be >= 0");
-  require(sp.contact.sphere_contacts >= 1 && sp.contact.sphere_contacts <= 4, "contact.sphere_contacts",
+  static_assert(kMaxSphereContacts == 4, "the rule below names the bound");
+  require(sp.contact.sphere_contacts >= 1 && sp.contact.sphere_contacts <= kMaxSphereContacts, "contact.sphere_contacts",
           sp.contact.sphere_contacts, "must be 1 to 4");
   const char* g[3] = {"gravity[0]", "gravity[1]", "gravity[2]"};
   for (int i = 0; i < 3; ++i) require(std::isfinite(sp.gravity[i]), g[i], sp.gravity[i], "must be finite");
