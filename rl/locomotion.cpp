@@ -182,12 +182,19 @@ struct LocomotionImpl {
     }
     in.collisions = phys.collisions(e);
     const std::array<bool, 4> contact = phys.foot_contact(e);
-    if (cfg.rewards.feet_slide != 0.0) {
+    if (cfg.rewards.feet_slide != 0.0 || cfg.rewards.foot_clearance != 0.0) {
       double qd[7 + kNumActions], vd[6 + kNumActions];
       std::copy(q, q + 7 + kNumActions, qd);
       std::copy(v, v + 6 + kNumActions, vd);
-      const std::array<double, 4> speed = foot_speeds_xy(*model, foot_geoms, kin[size_t(part)], qd, vd);
-      for (int f = 0; f < 4; ++f) in.feet_slide += contact[f] ? speed[f] : 0.0;
+      const FootMotion fm = foot_motion(*model, foot_geoms, kin[size_t(part)], qd, vd);
+      const sim::Heightfield& hf = *phys.field(e);
+      for (int f = 0; f < 4; ++f) {
+        in.feet_slide += contact[f] ? fm.speed_xy[f] : 0.0;
+        // height above the ground under the centre; off the field (NaN) the foot adds nothing
+        const double h = fm.centre[f].z - double(hf.height(fm.centre[f].x, fm.centre[f].y));
+        const double err = h - cfg.foot_clearance_target;
+        if (std::isfinite(h)) in.foot_clearance += err * err * std::tanh(cfg.foot_clearance_tanh * fm.speed_xy[f]);
+      }
     }
     in.penalty_scale = penalty_k;
     if (air_policy_step)

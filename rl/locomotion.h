@@ -21,8 +21,10 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "rl/ppo/symmetry.h"
 #include "sim/kinematics.h"
 #include "sim/model.h"
 #include "terrain/layout.h"
@@ -53,11 +55,14 @@ struct RewardWeights {
   double flat_orientation = 0.0;     // -|g_xy|^2 (projected gravity in the base frame)
   // not in the paper's table: IsaacLab's feet_slide (its humanoid tasks), 0 (off) by default
   double feet_slide = 0.0;           // -sum over feet in contact of |v_xy| of the foot centre (m/s)
+  // not in the paper's table: IsaacLab's foot_clearance_reward (its Spot task), 0 (off) by default:
+  //   exp(-sum_f (h_f - h*)^2 tanh(k |v_xy,f|) / std), h_f the foot centre's height above the ground
+  double foot_clearance = 0.0;
 };
 
 enum RewardTerm {
   kTrackLinVelXy, kTrackAngVelZ, kLinVelZ, kAngVelXy, kJointAcc, kJointVel, kJointTorque, kActionRate,
-  kCollisions, kFeetAirTime, kFlatOrientation, kFeetSlide, kNumRewardTerms
+  kCollisions, kFeetAirTime, kFlatOrientation, kFeetSlide, kFootClearance, kNumRewardTerms
 };
 // the config key and log name of a term (IsaacLab's spelling where it has the term)
 const char* reward_term_name(int term);
@@ -90,6 +95,11 @@ struct LocomotionConfig {
   double foot_contact_threshold = 1.0;  // N: a foot is in contact above it (air time)
   double air_time_target = 0.5;         // s, the air-time reward's offset
   double air_time_min_command = 0.1;    // m/s: the air-time reward is 0 below this |v*_xy| (IsaacLab)
+  // the foot-clearance term's target height h* of the foot sphere's centre above the ground (m), its
+  // std and its tanh gain on the foot's x-y speed (1/(m/s)); IsaacLab's Spot: 0.1 (of the foot frame), 0.05, 2
+  double foot_clearance_target = 0.1;
+  double foot_clearance_std = 0.05;
+  double foot_clearance_tanh = 2.0;
   // how touchdowns are counted for the air-time reward: "policy_step" (legged_gym, the code base of
   // the paper's reward table: foot contact read once per policy step, OR-ed with the previous step's,
   // so lifts of one policy step do not count) or "physics_step" (IsaacLab's ContactSensor: every
@@ -164,15 +174,21 @@ struct RewardInput {
   int collisions = 0;                          // thigh/shank bodies in contact
   double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
   double feet_slide = 0.0;                     // sum over feet in contact of |v_xy| of the foot centre, m/s
+  double foot_clearance = 0.0;                 // sum_f (h_f - h*)^2 tanh(k |v_xy,f|), m^2
   double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
 // out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms)
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out);
-// |v_xy| (world) of each foot sphere's centre, LF, RF, LH, RH (foot_geoms, robot::anymal_d_foot_geoms),
-// from q and v (sim's conventions) through forward kinematics into k: the feet_slide term's speeds
-std::array<double, 4> foot_speeds_xy(const sim::Model& m, const std::array<int, 4>& foot_geoms,
-                                     sim::Kinematics<double>& k, const double* q, const double* v);
+// each foot sphere's centre (world) and |v_xy| of it, LF, RF, LH, RH (foot_geoms,
+// robot::anymal_d_foot_geoms), from q and v (sim's conventions) through forward kinematics into k:
+// what the feet_slide and foot_clearance terms read
+struct FootMotion {
+  std::array<sim::Vec3<double>, 4> centre;
+  std::array<double, 4> speed_xy;
+};
+FootMotion foot_motion(const sim::Model& m, const std::array<int, 4>& foot_geoms, sim::Kinematics<double>& k,
+                       const double* q, const double* v);
 // the cost terms' factor at PPO iteration i: penalty_scale_start^(penalty_scale_rate^i)
 double penalty_scale(const LocomotionConfig& c, int64_t iteration);
 
@@ -198,6 +214,15 @@ struct FeetAirTimeFiltered {
   // returns the step's sum over first contacts of (air - target)
   double update(const std::array<bool, 4>& contact, float dt, double target);
 };
+
+// the mirror about the base's x-z plane (left <-> right): for each joint, its mirror joint (LF_x <->
+// RF_x, LH_x <-> RH_x) and the sign s of q' = s q, from the joint axes at q = 0 (a mirrored rotation
+// turns the other way about the mirrored axis); throws std::invalid_argument naming the joint when a
+// joint has no mirror or its axis does not mirror its pair's
+std::vector<std::pair<int, float>> joint_mirror(const sim::Model& m);
+// PPO's mirror maps (ppo.symmetry) of the task's observations (SPEC §4's order; the height scan's
+// point at (x, -y)) and actions; throws when the default pose is not mirror-symmetric
+Symmetry locomotion_symmetry(const LocomotionConfig& c, const sim::Model& m);
 
 // world <- base rotation of a quaternion (w, x, y, z) applied transposed: R^T x
 std::array<double, 3> rotate_to_base(const double* quat_wxyz, const std::array<double, 3>& x_world);

@@ -14,7 +14,7 @@ const char* reward_term_name(int term) {
                                                "ang_vel_xy_l2",        "dof_acc_l2",          "dof_vel_l2",
                                                "dof_torques_l2",
                                                "action_rate_l2",       "undesired_contacts",  "feet_air_time",
-                                               "flat_orientation_l2",  "feet_slide"};
+                                               "flat_orientation_l2",  "feet_slide",          "foot_clearance"};
   if (term < 0 || term >= kNumRewardTerms) throw std::out_of_range("reward term " + std::to_string(term));
   return names[term];
 }
@@ -41,6 +41,11 @@ void validate(const LocomotionConfig& c) {
   require(std::isfinite(c.foot_contact_threshold) && c.foot_contact_threshold >= 0, "foot_contact_threshold",
           c.foot_contact_threshold, "must be >= 0");
   require(std::isfinite(c.air_time_target), "air_time_target", c.air_time_target, "must be finite");
+  require(std::isfinite(c.foot_clearance_target), "foot_clearance_target", c.foot_clearance_target, "must be finite");
+  require(std::isfinite(c.foot_clearance_std) && c.foot_clearance_std > 0, "foot_clearance_std", c.foot_clearance_std,
+          "must be > 0");
+  require(std::isfinite(c.foot_clearance_tanh) && c.foot_clearance_tanh >= 0, "foot_clearance_tanh",
+          c.foot_clearance_tanh, "must be >= 0");
   require(std::isfinite(c.penalty_scale_start) && c.penalty_scale_start > 0 && c.penalty_scale_start <= 1,
           "penalty_scale_start", c.penalty_scale_start, "must be in (0, 1]");
   require(std::isfinite(c.penalty_scale_rate) && c.penalty_scale_rate > 0 && c.penalty_scale_rate <= 1,
@@ -51,7 +56,7 @@ void validate(const LocomotionConfig& c) {
     throw std::invalid_argument("env.physics = '" + c.physics + "': must be 'engine' or 'scalar'");
   const RewardWeights& w = c.rewards;
   for (double x : {w.track_lin_vel_xy, w.track_ang_vel_z, w.lin_vel_z, w.ang_vel_xy, w.joint_acc, w.joint_vel, w.joint_torque,
-                   w.action_rate, w.collisions, w.feet_air_time, w.flat_orientation, w.feet_slide})
+                   w.action_rate, w.collisions, w.feet_air_time, w.flat_orientation, w.feet_slide, w.foot_clearance})
     require(std::isfinite(x), "rewards.<weight>", x, "every weight must be finite");
   const ObsNoise& n = c.noise;
   for (double x : {n.lin_vel, n.ang_vel, n.gravity, n.joint_pos, n.joint_vel, n.height})
@@ -117,6 +122,7 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
   out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
   out[kFeetSlide] = -w.feet_slide * in.feet_slide;
+  out[kFootClearance] = w.foot_clearance * std::exp(-in.foot_clearance / c.foot_clearance_std);
   // every term but the two tracking terms is a cost under the curriculum factor
   for (int k = 0; k < kNumRewardTerms; ++k) {
     out[k] *= dt;
@@ -124,14 +130,16 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   }
 }
 
-std::array<double, 4> foot_speeds_xy(const sim::Model& m, const std::array<int, 4>& foot_geoms,
-                                     sim::Kinematics<double>& k, const double* q, const double* v) {
+FootMotion foot_motion(const sim::Model& m, const std::array<int, 4>& foot_geoms, sim::Kinematics<double>& k,
+                       const double* q, const double* v) {
   sim::forward_kinematics(m, k, q, v);
-  std::array<double, 4> out{};
+  FootMotion out;
   for (int f = 0; f < 4; ++f) {
     const int g = foot_geoms[f];
-    const sim::Vec3<double> vc = k.X_world[m.geom_body[g]].R * sim::geom_centre_velocity(m, k, g);
-    out[f] = std::hypot(vc.x, vc.y);
+    const sim::Pose<double>& X = k.X_world[m.geom_body[g]];
+    const sim::Vec3<double> vc = X.R * sim::geom_centre_velocity(m, k, g);
+    out.speed_xy[f] = std::hypot(vc.x, vc.y);
+    out.centre[f] = X.R * sim::Vec3<double>{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]} + X.p;
   }
   return out;
 }

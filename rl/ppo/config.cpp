@@ -60,6 +60,9 @@ void validate(const PpoConfig& c) {
   positive("adam_eps", c.adam_eps);
   positive("normalizer_eps", c.normalizer_eps);
   if (c.normalizer_until < 0) fail("normalizer_until", double(c.normalizer_until), "must be >= 0");
+  non_negative("symmetry.mirror_loss_coeff", c.symmetry.mirror_loss_coeff);
+  if (c.symmetry.use_mirror_loss && !c.symmetry.use_data_augmentation)
+    fail("symmetry.use_mirror_loss", 1, "needs symmetry.use_data_augmentation (the mirror loss reads the mirrored half)");
   if (c.num_threads < 0) fail("num_threads", c.num_threads, "must be >= 0 (0 = leave the thread count as it is)");
 }
 

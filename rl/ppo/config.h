@@ -47,6 +47,17 @@ struct PpoConfig {
   double normalizer_eps = 1e-2;           // (x - mean) / (std + eps)
   int64_t normalizer_until = 100000000;   // stop updating after this many samples (rsl_rl runner: 1e8)
 
+  // mirror symmetry (rsl_rl's symmetry_cfg; the maps come from the task through Ppo::set_symmetry):
+  // use_data_augmentation: every minibatch gets the mirror of each sample (twice the samples per
+  // gradient step, the same advantages, returns and old log-probabilities; the KL of the lr schedule
+  // over the original half, as rsl_rl); use_mirror_loss (needs the augmentation here): adds
+  // mirror_loss_coeff * mean |mu(M s) - M mu(s)|^2 with mu(s) held fixed
+  struct Symmetry {
+    bool use_data_augmentation = false;
+    bool use_mirror_loss = false;
+    double mirror_loss_coeff = 0.0;
+  } symmetry;
+
   // threads of the MLP matrix products (rl::set_num_threads, process-wide); 0 leaves the setting alone.
   // 1: faster in wall-clock time on this (shared, oversubscribed) machine; see herd_bench_ppo
   int num_threads = 1;

@@ -44,7 +44,8 @@ int max_batch_of(const PpoConfig& cfg, int num_envs) {
   if (cfg.num_mini_batches > batch)
     throw std::invalid_argument("ppo config: num_mini_batches = " + std::to_string(cfg.num_mini_batches) +
                                 " exceeds the batch of " + std::to_string(batch) + " samples");
-  return std::max(num_envs, batch / cfg.num_mini_batches);
+  const int copies = cfg.symmetry.use_data_augmentation ? 2 : 1;
+  return std::max(num_envs, copies * (batch / cfg.num_mini_batches));
 }
 
 }  // namespace
@@ -57,7 +58,7 @@ Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs,
               cfg.critic_hidden, cfg.init_noise_std, max_batch_of(cfg, num_envs)),
       optimizer_(policy_.params().size(), cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps),
       storage_(num_envs, cfg.num_steps_per_env, num_obs, num_critic_obs, num_actions),
-      mb_(storage_.make_minibatch(cfg.num_mini_batches)),
+      mb_(storage_.make_minibatch(cfg.num_mini_batches, cfg.symmetry.use_data_augmentation ? 2 : 1)),
       lr_(cfg.learning_rate),
       infer_obs_(MatX<S>::Zero(num_obs, policy_.max_batch())),
       last_critic_obs_(MatX<S>::Zero(storage_.num_critic_obs(), num_envs)),
@@ -75,6 +76,48 @@ Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs,
 template <class S>
 void Ppo<S>::init(Rng& rng) {
   policy_.init(rng);
+}
+
+template <class S>
+void Ppo<S>::set_symmetry(const Symmetry& sym) {
+  sym.obs.validate(storage_.num_obs(), "observation mirror");
+  if (storage_.separate_critic_obs())
+    sym.critic_obs.validate(storage_.num_critic_obs(), "critic observation mirror");
+  else if (sym.critic_obs.size() != 0)
+    throw std::invalid_argument("symmetry: a critic observation mirror was given, but the critic sees the actor's observations");
+  sym.actions.validate(policy_.num_actions(), "action mirror");
+  sym_ = sym;
+  has_symmetry_ = true;
+  // raw observations until update() takes the normalizers' statistics
+  obs_mirror_.set(sym_.obs, nullptr, nullptr, 0.0);
+  if (storage_.separate_critic_obs()) critic_obs_mirror_.set(sym_.critic_obs, nullptr, nullptr, 0.0);
+}
+
+template <class S>
+void Ppo<S>::augment(Minibatch<S>& mb) {
+  if (!has_symmetry_) throw std::logic_error("rl::Ppo: ppo.symmetry is on but the task gave no mirror maps (set_symmetry)");
+  const int B = mb.originals;
+  if (mb.size != 2 * B) throw std::invalid_argument("rl::Ppo::augment: a minibatch of " + std::to_string(mb.size) +
+                                                    " columns for " + std::to_string(B) + " samples and their mirrors");
+  // the pool's threads mirror a range of samples each
+  auto job = [&](int part, int parts) {
+    int j0, j1;
+    split_range(B, part, parts, j0, j1);
+    for (int j = j0; j < j1; ++j) {
+      const int k = B + j;
+      obs_mirror_.apply(mb.obs.col(j).data(), mb.obs.col(k).data());
+      if (mb.critic_obs.size()) critic_obs_mirror_.apply(mb.critic_obs.col(j).data(), mb.critic_obs.col(k).data());
+      sym_.actions.apply(mb.actions.col(j).data(), mb.actions.col(k).data());
+      sym_.actions.apply(mb.old_mu.col(j).data(), mb.old_mu.col(k).data());
+      // the std is state-independent: the mirrored sample's is the permuted one (signs do not apply)
+      for (int i = 0; i < sym_.actions.size(); ++i) mb.old_sigma(i, k) = mb.old_sigma(sym_.actions.perm[i], j);
+      mb.old_log_prob[k] = mb.old_log_prob[j];
+      mb.old_values[k] = mb.old_values[j];
+      mb.returns[k] = mb.returns[j];
+      mb.advantages[k] = mb.advantages[j];
+    }
+  };
+  ThreadPool::instance().run(job);
 }
 
 template <class S>
@@ -181,7 +224,7 @@ void Ppo<S>::compute_returns(const S* last_critic_obs) {
 
 template <class S>
 LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
-  const int B = mb.size, na = policy_.num_actions();
+  const int B = mb.size, B0 = mb.originals > 0 ? mb.originals : mb.size, na = policy_.num_actions();
   const S clip = S(cfg_.clip_param);
   policy_.grads().setZero();
   const S* mu = policy_.actor().forward(mb.obs.data(), B);
@@ -201,8 +244,9 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
     for (int j = j0; j < j1; ++j) {
       const S* a = mb.actions.data() + Eigen::Index(j) * na;
       const S* m = mu + Eigen::Index(j) * na;
-      // KL(old || current), without gradient (rsl_rl adapts the lr with it)
-      kl += double(gaussian_kl(mb.old_mu.data() + Eigen::Index(j) * na, mb.old_sigma.data() + Eigen::Index(j) * na, m,
+      // KL(old || current) over the original samples, without gradient (rsl_rl adapts the lr with it)
+      if (j < B0)
+        kl += double(gaussian_kl(mb.old_mu.data() + Eigen::Index(j) * na, mb.old_sigma.data() + Eigen::Index(j) * na, m,
                                sigma, na));
       // clipped surrogate: max(-A r, -A clip(r, 1 - c, 1 + c)), r = exp(log pi - log pi_old)
       const S lp = gaussian_log_prob(a, m, sigma, na);
@@ -245,6 +289,22 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
     part_sums_(2, part) = kl;
   };
   ThreadPool::instance().run(job);
+  // mirror loss (rsl_rl): coeff * mean over the mirrored half of (mu(M s) - M mu(s))^2, mu(s) detached
+  double mirror = 0;
+  if (cfg_.symmetry.use_mirror_loss && B == 2 * B0) {
+    const double inv_n = 1.0 / (double(B0) * na);
+    const S g = S(2.0 * cfg_.symmetry.mirror_loss_coeff * inv_n);
+    for (int j = 0; j < B0; ++j) {
+      const S* m = mu + Eigen::Index(j) * na;
+      const S* mm = mu + Eigen::Index(B0 + j) * na;
+      for (int i = 0; i < na; ++i) {
+        const S d = mm[i] - S(sym_.actions.sign[i]) * m[sym_.actions.perm[i]];
+        mirror += double(d) * double(d);
+        d_mu_(i, B0 + j) += g * d;
+      }
+    }
+    mirror *= inv_n;
+  }
   double surrogate = 0, value_loss = 0, kl = 0;
   d_sigma_.setZero();
   for (int p = 0; p < threads; ++p) {
@@ -265,8 +325,10 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   out.surrogate = surrogate * inv_b;
   out.value = value_loss * inv_b;
   out.entropy = entropy;
-  out.kl = kl * inv_b;
-  out.total = out.surrogate + cfg_.value_loss_coef * out.value - cfg_.entropy_coef * out.entropy;
+  out.kl = kl / B0;
+  out.mirror = mirror;
+  out.total = out.surrogate + cfg_.value_loss_coef * out.value - cfg_.entropy_coef * out.entropy +
+              cfg_.symmetry.mirror_loss_coeff * mirror;
   return out;
 }
 
@@ -277,11 +339,27 @@ PpoStats Ppo<S>::update(Rng& rng) {
   PpoStats st;
   storage_.shuffle(rng, M);
   VecX<S>& g = policy_.grads();
+  const bool augmented = cfg_.symmetry.use_data_augmentation;
+  if (augmented) {
+    if (!has_symmetry_) throw std::logic_error("rl::Ppo: ppo.symmetry is on but the task gave no mirror maps (set_symmetry)");
+    // the stored observations are normalized: mirror them through the normalizers' current statistics
+    if (obs_norm_)
+      obs_mirror_.set(sym_.obs, &obs_norm_->mean(), &obs_norm_->std(), obs_norm_->eps());
+    else
+      obs_mirror_.set(sym_.obs, nullptr, nullptr, 0.0);
+    if (storage_.separate_critic_obs()) {
+      if (critic_obs_norm_)
+        critic_obs_mirror_.set(sym_.critic_obs, &critic_obs_norm_->mean(), &critic_obs_norm_->std(), critic_obs_norm_->eps());
+      else
+        critic_obs_mirror_.set(sym_.critic_obs, nullptr, nullptr, 0.0);
+    }
+  }
   for (int epoch = 0; epoch < cfg_.num_learning_epochs; ++epoch) {
     if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M);
     for (int i = 0; i < M; ++i) {
       storage_.gather(i, M, mb_);
-      if (cfg_.normalize_advantage_per_mini_batch) normalize_advantages(mb_.advantages.data(), mb_.size);
+      if (cfg_.normalize_advantage_per_mini_batch) normalize_advantages(mb_.advantages.data(), mb_.originals);
+      if (augmented) augment(mb_);
       const LossTerms terms = loss_and_grad(mb_);
       // the lr of this step already follows this minibatch's KL (rsl_rl order)
       lr_ = adapt_learning_rate(cfg_, lr_, terms.kl);
@@ -300,6 +378,7 @@ PpoStats Ppo<S>::update(Rng& rng) {
       st.surrogate_loss += terms.surrogate;
       st.entropy += terms.entropy;
       st.kl += terms.kl;
+      st.mirror_loss += terms.mirror;
       ++st.num_updates;
     }
   }
@@ -309,6 +388,7 @@ PpoStats Ppo<S>::update(Rng& rng) {
   st.entropy *= k;
   st.kl *= k;
   st.grad_norm *= k;
+  st.mirror_loss *= k;
   st.learning_rate = lr_;
   st.mean_std = policy_.mean_std();
   storage_.clear();

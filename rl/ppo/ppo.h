@@ -11,6 +11,7 @@
 #include "rl/ppo/normalizer.h"
 #include "rl/ppo/rng.h"
 #include "rl/ppo/rollout_storage.h"
+#include "rl/ppo/symmetry.h"
 
 namespace rl {
 
@@ -23,12 +24,14 @@ struct PpoStats {
   double learning_rate = 0;   // after the update
   double mean_std = 0;        // mean action std after the update
   double grad_norm = 0;       // mean total gradient norm before clipping
+  double mirror_loss = 0;     // mean symmetry (mirror) loss, 0 without ppo.symmetry.use_mirror_loss
   int num_updates = 0;
 };
 
 // the loss of one minibatch: total = surrogate + value_coef * value - entropy_coef * entropy
+//   (+ mirror_loss_coeff * mirror with the mirror loss)
 struct LossTerms {
-  double surrogate = 0, value = 0, entropy = 0, kl = 0, total = 0;
+  double surrogate = 0, value = 0, entropy = 0, kl = 0, mirror = 0, total = 0;
 };
 
 // the adaptive schedule of rsl_rl: lr / f if kl > 2 kl*, lr * f if 0 < kl < kl* / 2, within [lr_min, lr_max];
@@ -68,7 +71,16 @@ class Ppo {
   // the deterministic policy (mean action) on b <= max_batch() observations, normalizer not updated
   const S* act_inference(const S* obs, int b);
 
-  // loss of one minibatch and its gradient into policy().grads() (set to zero first)
+  // the task's mirror maps (needed by cfg.symmetry); throws std::invalid_argument on a map that
+  // does not fit the observation / action sizes or is not a mirror
+  void set_symmetry(const Symmetry& sym);
+  bool has_symmetry() const { return has_symmetry_; }
+  // fills columns originals .. 2 originals - 1 of mb with the mirrors of the originals: mirrored
+  // (normalized) observations and actions; the same old log-prob, value, return and advantage (rsl_rl)
+  void augment(Minibatch<S>& mb);
+
+  // loss of one minibatch and its gradient into policy().grads() (set to zero first); the KL is
+  // over the mb.originals first samples, the other terms over all mb.size
   LossTerms loss_and_grad(const Minibatch<S>& mb);
 
   const PpoConfig& config() const { return cfg_; }
@@ -105,6 +117,9 @@ class Ppo {
   double lr_;
   int64_t iteration_ = 0;
   bool returns_ready_ = false;
+  Symmetry sym_;
+  bool has_symmetry_ = false;
+  NormalizedMirror<S> obs_mirror_, critic_obs_mirror_;  // set at each update from the normalizers
   // scratch, sized once
   MatX<S> infer_obs_;       // num_obs x max_batch (act_inference)
   MatX<S> last_critic_obs_; // num_critic_obs x num_envs (compute_returns)

@@ -47,12 +47,14 @@ void RolloutStorage<S>::shuffle(Rng& rng, int num_mini_batches) {
 }
 
 template <class S>
-Minibatch<S> RolloutStorage<S>::make_minibatch(int num_mini_batches) const {
+Minibatch<S> RolloutStorage<S>::make_minibatch(int num_mini_batches, int copies) const {
   if (num_mini_batches < 1 || num_mini_batches > batch_size())
     throw std::invalid_argument("rl::RolloutStorage: " + std::to_string(num_mini_batches) +
                                 " minibatches for a batch of " + std::to_string(batch_size()));
+  if (copies < 1) throw std::invalid_argument("rl::RolloutStorage: " + std::to_string(copies) + " copies per minibatch");
   Minibatch<S> mb;
-  mb.size = minibatch_size(num_mini_batches);
+  mb.originals = minibatch_size(num_mini_batches);
+  mb.size = mb.originals * copies;
   mb.obs = MatX<S>::Zero(num_obs_, mb.size);
   if (separate_critic_obs_) mb.critic_obs = MatX<S>::Zero(num_critic_obs_, mb.size);
   mb.actions = MatX<S>::Zero(num_actions_, mb.size);
@@ -65,7 +67,7 @@ Minibatch<S> RolloutStorage<S>::make_minibatch(int num_mini_batches) const {
 template <class S>
 void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out) const {
   const int size = minibatch_size(num_mini_batches);
-  if (i < 0 || i >= num_mini_batches || out.size != size || out.obs.rows() != num_obs_)
+  if (i < 0 || i >= num_mini_batches || out.originals != size || out.size < size || out.obs.rows() != num_obs_)
     throw std::invalid_argument("rl::RolloutStorage::gather: minibatch " + std::to_string(i) + " of " +
                                 std::to_string(num_mini_batches) + " into a buffer of " + std::to_string(out.size));
   const int* idx = indices_.data() + Eigen::Index(i) * size;

@@ -13,6 +13,7 @@ namespace rl {
 template <class S>
 struct Minibatch {
   int size = 0;
+  int originals = 0;       // samples gathered from the storage (columns 0 .. originals - 1); the rest mirror them
   MatX<S> obs;             // num_obs x size
   MatX<S> critic_obs;      // num_critic_obs x size (empty when the critic sees obs)
   MatX<S> actions;         // num_actions x size
@@ -66,9 +67,11 @@ class RolloutStorage {
   // shuffle draws one permutation of the samples 0 .. M * size - 1 (torch.randperm(M * size))
   int minibatch_size(int num_mini_batches) const { return batch_size() / num_mini_batches; }
   void shuffle(Rng& rng, int num_mini_batches);
-  // copies minibatch i (samples indices[i*size .. (i+1)*size)) into out (sized by make_minibatch)
+  // copies minibatch i (samples indices[i*size .. (i+1)*size)) into the first size columns of out
+  // (sized by make_minibatch)
   void gather(int i, int num_mini_batches, Minibatch<S>& out) const;
-  Minibatch<S> make_minibatch(int num_mini_batches) const;
+  // copies = 2: room for the mirror of every sample after the originals (symmetry augmentation)
+  Minibatch<S> make_minibatch(int num_mini_batches, int copies = 1) const;
   const std::vector<int>& indices() const { return indices_; }
 
  private:

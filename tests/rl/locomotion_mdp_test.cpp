@@ -144,6 +144,7 @@ TEST(LocomotionMdp, PenaltyScaleMultipliesTheCostTermsOnly) {
   rl::LocomotionConfig c;
   c.rewards.flat_orientation = 5.0;
   c.rewards.feet_slide = 0.1;
+  c.rewards.foot_clearance = 0.5;
   rl::RewardInput in = zero_input();
   in.feet_slide = 0.4;
   in.command = {1.0, 0.0, 0.2};
@@ -219,6 +220,22 @@ TEST(LocomotionMdp, FeetSlideIsOffByDefaultAndPenalizesTheSpeedOfFeetInContact) 
   EXPECT_STREQ(rl::reward_term_name(rl::kFeetSlide), "feet_slide");  // IsaacLab's name
 }
 
+TEST(LocomotionMdp, FootClearanceIsOffByDefaultAndRewardsSwingFeetAtTheTarget) {
+  rl::LocomotionConfig c;
+  rl::RewardInput in = zero_input();
+  in.foot_clearance = 0.01;  // sum_f (h_f - h*)^2 tanh(k |v_xy,f|)
+  std::array<double, rl::kNumRewardTerms> r;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFootClearance], 0.0);  // not in the paper's table
+  c.rewards.foot_clearance = 0.5;
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFootClearance], 0.5 * std::exp(-0.01 / 0.05) * 0.02);
+  in.foot_clearance = 0.0;  // every moving foot at the target height
+  rl::reward_terms(c, in, 0.02, r);
+  EXPECT_DOUBLE_EQ(r[rl::kFootClearance], 0.5 * 0.02);
+  EXPECT_STREQ(rl::reward_term_name(rl::kFootClearance), "foot_clearance");
+}
+
 // the feet's x-y speeds from forward kinematics: a base translating at (1, 0.5, 0.3) moves every foot
 // at |(1, 0.5)|; a yaw rate of 2 rad/s moves each foot at 2 |r_xy| (r from the base origin); a joint
 // velocity moves only its own leg's foot
@@ -232,21 +249,25 @@ TEST(LocomotionMdp, FootSpeedsXyFromKinematics) {
   const std::vector<double> qj = robot::anymal_d_default_joint_angles(m);
   for (int j = 0; j < 12; ++j) q[7 + j] = qj[j];
   v[0] = 1.0, v[1] = 0.5, v[2] = 0.3;
-  std::array<double, 4> s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  std::array<double, 4> s = rl::foot_motion(m, feet, k, q.data(), v.data()).speed_xy;
   for (int f = 0; f < 4; ++f) EXPECT_NEAR(s[f], std::hypot(1.0, 0.5), 1e-12) << f;
   v[0] = v[1] = v[2] = 0.0;
   v[5] = 2.0;
-  s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  s = rl::foot_motion(m, feet, k, q.data(), v.data()).speed_xy;
   const std::vector<sim::Pose<double>> X = sim::body_poses(m, q);
   for (int f = 0; f < 4; ++f) {
     const int g = feet[f];
     const sim::Vec3<double> r{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]};
     const sim::Vec3<double> c = X[m.geom_body[g]].R * r + X[m.geom_body[g]].p;
     EXPECT_NEAR(s[f], 2.0 * std::hypot(c.x, c.y), 1e-12) << f;
+    const sim::Vec3<double> centre = rl::foot_motion(m, feet, k, q.data(), v.data()).centre[f];
+    EXPECT_NEAR(centre.x, c.x, 1e-12);
+    EXPECT_NEAR(centre.y, c.y, 1e-12);
+    EXPECT_NEAR(centre.z, c.z, 1e-12);
   }
   v[5] = 0.0;
   v[6 + 1] = 3.0;  // LF_HFE
-  s = rl::foot_speeds_xy(m, feet, k, q.data(), v.data());
+  s = rl::foot_motion(m, feet, k, q.data(), v.data()).speed_xy;
   EXPECT_GT(s[0], 0.1);
   for (int f = 1; f < 4; ++f) EXPECT_EQ(s[f], 0.0) << f;
 }

@@ -135,6 +135,31 @@ TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
   }
 }
 
+// the foot-clearance term alone on a standing robot: the feet rest at one radius above the ground
+// and barely move, so with the target there the term is its full weight; 0.1 m higher and a tanh
+// gain that makes any motion count, it is exp(-4 (0.1)^2 / std)
+TEST(Locomotion, FootClearanceOfStandingFeet) {
+  auto step_reward = [](double target, double tanh_gain) {
+    rl::LocomotionConfig c = quiet_config();
+    c.rewards = {};
+    c.rewards.track_lin_vel_xy = c.rewards.track_ang_vel_z = c.rewards.lin_vel_z = c.rewards.ang_vel_xy = 0;
+    c.rewards.joint_acc = c.rewards.joint_vel = c.rewards.joint_torque = c.rewards.action_rate = 0;
+    c.rewards.collisions = c.rewards.feet_air_time = 0;
+    c.rewards.foot_clearance = 0.5;
+    c.foot_clearance_target = target;
+    c.foot_clearance_tanh = tanh_gain;
+    Tasks src({task(0.0, 0.0)});
+    rl::Locomotion env(c, world().model, world().terrain, 2, 3, src, 1);
+    env.reset();
+    std::vector<float> a(12 * 2, 0.0f);
+    for (int k = 0; k < 100; ++k) env.step(a.data());
+    return double(env.rewards()[0]);
+  };
+  const double full = 0.5 * 0.02, r = robot::anymal_d_foot_radius;
+  EXPECT_NEAR(step_reward(r, 2.0), full, 1e-6 * full);
+  EXPECT_NEAR(step_reward(r + 0.1, 1e9), full * std::exp(-4 * 0.01 / 0.05), 1e-2 * full);
+}
+
 TEST(Locomotion, OnlyPositiveRewardsClipsTheStepRewardNotTheEpisodeSums) {
   // a penalty-only task (no tracking weights) under a shaking policy: every step's summed reward is
   // < 0 without the clip and exactly 0 with it, while the per-term episode sums stay the same

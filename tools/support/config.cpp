@@ -58,6 +58,9 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("foot_contact_threshold", c.foot_contact_threshold);
   v.field("air_time_target", c.air_time_target);
   v.field("air_time_min_command", c.air_time_min_command);
+  v.field("foot_clearance_target", c.foot_clearance_target);
+  v.field("foot_clearance_std", c.foot_clearance_std);
+  v.field("foot_clearance_tanh", c.foot_clearance_tanh);
   v.field("air_time_mode", c.air_time_mode);
   v.field("random_yaw", c.random_yaw);
   v.field("only_positive_rewards", c.only_positive_rewards);
@@ -78,6 +81,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
     v.field(rl::reward_term_name(rl::kFeetAirTime), w.feet_air_time);
     v.field(rl::reward_term_name(rl::kFlatOrientation), w.flat_orientation);
     v.field(rl::reward_term_name(rl::kFeetSlide), w.feet_slide);
+    v.field(rl::reward_term_name(rl::kFootClearance), w.foot_clearance);
   });
   v.section("noise", [&] {
     rl::ObsNoise& n = c.noise;
@@ -143,6 +147,11 @@ void visit(V& v, rl::PpoConfig& c) {
   v.field("schedule", c.schedule);
   v.field("desired_kl", c.desired_kl);
   v.field("empirical_normalization", c.empirical_normalization);
+  v.section("symmetry", [&] {
+    v.field("use_data_augmentation", c.symmetry.use_data_augmentation);
+    v.field("use_mirror_loss", c.symmetry.use_mirror_loss);
+    v.field("mirror_loss_coeff", c.symmetry.mirror_loss_coeff);
+  });
   v.field("num_threads", c.num_threads);
 }
 

@@ -112,6 +112,7 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   terrain_ = std::make_unique<terrain::TerrainSet>(terrain::LayoutParams{}, source_->terrain_keys(), cfg_.seed);
   env_ = std::make_unique<rl::Locomotion>(cfg_.env, model_, *terrain_, cfg_.num_envs, cfg_.seed, *source_, cfg_.num_threads);
   ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions());
+  if (cfg_.ppo.symmetry.use_data_augmentation) ppo_->set_symmetry(rl::locomotion_symmetry(cfg_.env, model_));
   ppo_->init(rng_);
   env_->reset();
   if (cfg_.init_at_random_ep_len) env_->randomize_episode_lengths();
@@ -256,7 +257,7 @@ std::vector<std::string> metric_tags() {
   std::vector<std::string> t = {"Loss/value_function", "Loss/surrogate",    "Loss/entropy",
                                 "Loss/learning_rate",  "Policy/mean_noise_std", "Perf/total_fps",
                                 "Perf/collection time", "Perf/learning_time", "Train/mean_reward",
-                                "Train/mean_episode_length", "Train/penalty_scale"};
+                                "Train/mean_episode_length", "Train/penalty_scale", "Loss/symmetry"};
   for (int k = 0; k < rl::kNumRewardTerms; ++k) t.push_back(std::string("Episode_Reward/") + rl::reward_term_name(k));
   return t;
 }
@@ -269,6 +270,7 @@ std::vector<std::optional<double>> metric_values(const IterationStats& s) {
   v.push_back(s.has_episodes ? std::optional(s.mean_reward) : std::nullopt);
   v.push_back(s.has_episodes ? std::optional(s.mean_episode_length) : std::nullopt);
   v.push_back(s.penalty_scale);
+  v.push_back(s.ppo.mirror_loss);
   for (int k = 0; k < rl::kNumRewardTerms; ++k)
     v.push_back(s.episodes ? std::optional(s.episode_terms[k]) : std::nullopt);
   return v;
@@ -302,6 +304,7 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
   line("Entropy", fmt::format("{:.4f}", s.ppo.entropy));
   line("Learning rate", fmt::format("{:.6f}", s.ppo.learning_rate));
   line("Mean action noise std", fmt::format("{:.2f}", s.ppo.mean_std));
+  if (s.ppo.mirror_loss > 0) line("Symmetry loss", fmt::format("{:.4f}", s.ppo.mirror_loss));
   if (s.has_episodes) {
     line("Mean reward", fmt::format("{:.2f}", s.mean_reward));
     line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "rl/ppo/gae.h"
@@ -166,6 +167,51 @@ TEST(Ppo, SolvesThePointMass) {
   EXPECT_LT(early, 20.0);
   EXPECT_GT(late, 38.0);
   EXPECT_LT(ppo.policy().mean_std(), 0.85);  // the policy became more certain
+}
+
+// mean |mu(M o) - M mu(o)| over random observations, M the point mass's mirror y -> -y
+double mirror_error(rl::Ppo<float>& ppo, const rl::Symmetry& s) {
+  rl::Rng rng(77);
+  const int b = 256;
+  std::vector<float> o(PointMass::kObs * b), om(o.size());
+  for (float& x : o) x = float(rng.uniform(-1, 1));
+  for (int j = 0; j < b; ++j) s.obs.apply(o.data() + PointMass::kObs * j, om.data() + PointMass::kObs * j);
+  const float* mu = ppo.act_inference(o.data(), b);
+  std::vector<float> m(mu, mu + PointMass::kAct * b), mm(m.size());
+  for (int j = 0; j < b; ++j) s.actions.apply(m.data() + PointMass::kAct * j, mm.data() + PointMass::kAct * j);
+  const float* mu_m = ppo.act_inference(om.data(), b);
+  double e = 0;
+  for (int k = 0; k < PointMass::kAct * b; ++k) e += std::abs(double(mu_m[k]) - mm[size_t(k)]);
+  return e / (PointMass::kAct * b);
+}
+
+TEST(Ppo, SymmetryAugmentationSolvesThePointMassSymmetrically) {
+  // the point mass is symmetric under y -> -y: obs (g - p, p) and the action flip their y entries
+  rl::Symmetry s;
+  s.obs = {{0, 1, 2, 3}, {1, -1, 1, -1}};
+  s.actions = {{0, 1}, {1, -1}};
+  auto train = [&](bool augment) {
+    rl::PpoConfig c = small_config();
+    c.symmetry.use_data_augmentation = augment;
+    auto ppo = std::make_unique<rl::Ppo<float>>(c, 256, PointMass::kObs, 0, PointMass::kAct);
+    if (augment) ppo->set_symmetry(s);
+    rl::Rng rng(1);
+    ppo->init(rng);
+    PointMass env(256, 2);
+    double late = 0;
+    for (int it = 0; it < 30; ++it) {
+      iterate(*ppo, env, rng);
+      const double r = env.take_mean_return();
+      if (it >= 25) late += r / 5;
+    }
+    return std::make_pair(late, mirror_error(*ppo, s));
+  };
+  const auto [late_plain, error_plain] = train(false);
+  const auto [late_sym, error_sym] = train(true);
+  std::printf("point mass: return %.2f / %.2f, mirror error %.4f / %.4f (plain / augmented)\n", late_plain, late_sym,
+              error_plain, error_sym);
+  EXPECT_GT(late_sym, 38.0);
+  EXPECT_LT(error_sym, 0.5 * error_plain);
 }
 
 TEST(Ppo, SameSeedsSameParameters) {
