@@ -31,9 +31,18 @@
 //
 // PGS (Gauss-Seidel on the LCP with projection, Cottle, Pang & Stone 1992, sec. 5.2; Erleben,
 // "Velocity-based shock propagation", 2007): sweeps over the slots in order; for slot k
-//   lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
+//   lambda_n <- max(0, lambda_n - (w_n - target) / D)
 //   lambda_t <- lambda_t - A_tt^-1 w_t if inside the disc |.| <= mu lambda_n, else the rim step
-// (w recomputed from the current lambda for each row)
+// (w recomputed from the current lambda for each row). The sliding diagonal D: on the rim the next
+// tangent step sets lambda_t = mu lambda_n e (e = lambda_t / |lambda_t|), so along Coulomb's sliding
+// branch dw_n/dlambda_n = A_nn + mu A_nt.e (the sliding contact's friction folded into its normal
+// column: Pfeiffer & Glocker, "Multibody Dynamics with Unilateral Contacts", 1996, ch. 6);
+//   D = A_nn + max(0, mu A_nt.e) on the rim, D = A_nn inside it.
+// With A_nn alone the normal step overshoots by the factor D / A_nn, and for D > 2 A_nn (a leg
+// sliding on a steep face: friction lifts the foot) the normal/tangent split cycles with period 2
+// (lambda_n 0, then too large), so the sweeps may stop with lambda_n = 0 on a penetrating contact.
+// D > 0 only rescales the step: the fixed points (the conditions above) are unchanged; D < A_nn
+// (friction pulling the foot in, down to Painleve's D <= 0) keeps A_nn.
 // a fixed number of sweeps (no early exit: one code path for every lane), warm-started with the
 // previous step's impulse of the slot projected onto the new contact basis (stored in the world frame).
 // Inactive slots have zero rows; their impulses are held at 0 by masks.
@@ -242,7 +251,7 @@ template <class S>
   const int nrow = 3 * nslot;
   // the slots holding a body in some lane (an int test, not an S value) and their sweep constants
   LiveSlots<S> live;
-  S ann[kMaxPgsSlots];
+  S ann[kMaxPgsSlots], ant1[kMaxPgsSlots], ant2[kMaxPgsSlots];
   DiscBlock<S> disc[kMaxPgsSlots];
   for (int s = 0; s < nslot; ++s) {
     if (!any_body(c[s].body)) continue;  // empty slot: impulse stays 0
@@ -252,6 +261,8 @@ template <class S>
     live.lanes[i] = has_body(c[s].body);
     const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
     ann[i] = max(A[rn * nrow + rn], tiny<S>());
+    ant1[i] = A[rn * nrow + r1];
+    ant2[i] = A[rn * nrow + r2];
     disc[i] = disc_block(A[r1 * nrow + r1], A[r1 * nrow + r2], A[r2 * nrow + r2]);
   }
   S change2 = S(0);
@@ -261,9 +272,13 @@ template <class S>
       const int s = live.slot[i];
       const Mask<S> on = c[s].active;
       const int rn = 3 * s, r1 = rn + 1, r2 = rn + 2;
-      // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / A_nn)
+      // normal row: lambda_n <- max(0, lambda_n - (w_n - target) / D), D = A_nn + max(0, mu A_nt.e) on
+      // the rim, A_nn inside it (see the top of this file: the sliding diagonal)
       const S wn = row_velocity(live, nrow, A, b, lambda, rn);
-      const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / ann[i]), S(0));
+      const S lt = sqrt(lambda[r1] * lambda[r1] + lambda[r2] * lambda[r2]);
+      const S feed = mu * (ant1[i] * lambda[r1] + ant2[i] * lambda[r2]) / max(lt, tiny<S>());
+      const S dn_diag = select(lt >= S(0.999) * mu * lambda[rn], ann[i] + max(feed, S(0)), ann[i]);
+      const S ln = select(on, max(S(0), lambda[rn] - (wn - target[s]) / dn_diag), S(0));
       const S dn = ln - lambda[rn];
       lambda[rn] = ln;
       // tangent block: the exact minimizer of the slot's quadratic over the disc |lambda_t| <= mu lambda_n

@@ -85,9 +85,9 @@ bool finite(const sim::State<float>& s) {
 // 5 s) of uniform random actions in [-1, 1], in two independent halves on two threads (each its own
 // RolloutEnvs and workspaces). The 1e5 per terrain (100 envs) takes 14-31 s per terrain on
 // this shared 2-core machine, over the executable's one-minute budget: HERD_ROBUSTNESS_FULL=1 in the
-// environment runs it (figures in the DISABLED_ tests' comment). Checked: zero NaN/Inf, and every
+// environment runs it (figures below the tests). Checked: zero NaN/Inf, and every
 // env whose base is below the surface (an independent check of the geometry, every 10 policy
-// steps) reported fallen; the 2 cm foot depth where it holds (see the DISABLED_ tests).
+// steps) reported fallen; no foot deeper than 2 cm.
 int envs_per_half() {
   const char* full = std::getenv("HERD_ROBUSTNESS_FULL");
   return full && std::string(full) == "1" ? 50 : 20;
@@ -146,38 +146,19 @@ void random_actions(terrain::TerrainType type, bool check_depth) {
   EXPECT_EQ(h[0].below_not_fallen + h[1].below_not_fallen, 0) << "a base below the surface not reported fallen";
 }
 
-// NaN/Inf and falls on every terrain; the 2 cm foot depth where it holds
+// NaN/Inf, falls and the 2 cm foot depth on every terrain
 TEST(Robustness, RandomActionsFlat) { random_actions(terrain::TerrainType::Flat, true); }
 TEST(Robustness, RandomActionsSlopeUp) { random_actions(terrain::TerrainType::SlopeUp, true); }
 TEST(Robustness, RandomActionsStairsUp) { random_actions(terrain::TerrainType::StairsUp, true); }
-TEST(Robustness, RandomActionsStairsDown) { random_actions(terrain::TerrainType::StairsDown, false); }
-TEST(Robustness, RandomActionsSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, false); }
+TEST(Robustness, RandomActionsStairsDown) { random_actions(terrain::TerrainType::StairsDown, true); }
+TEST(Robustness, RandomActionsSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, true); }
 TEST(Robustness, RandomActionsRough) { random_actions(terrain::TerrainType::Rough, true); }
 
-// Four contact slots per foot (ContactParams::sphere_contacts 4, 17 Dec session 5): rough's deepest
-// foot 1.76 cm at the default 4e4 env-steps and 1.96 cm at 1e5 (HERD_ROBUSTNESS_FULL=1; with 3 slots
-// 2.02 and 1.96), so rough is checked above; stairs_down 2.49 and slope_down 2.14 cm at 1e5, the same
-// with 2, 3 or 4 slots (their deep events are not a missing face: not investigated further).
-// Two contact slots per foot (ContactParams::sphere_contacts 2: a concave corner's second face,
-// sim/collision.h), measured at the default 4e4 env-steps (17:25 UTC): deepest foot flat 0.97 cm,
-// slope_up 1.02, stairs_up 1.39, slope_down 0.97, stairs_down 2.60, rough 2.03; at 1e5
-// (HERD_ROBUSTNESS_FULL=1, 17:36 UTC): flat 1.75, slope_up 1.75, stairs_up 1.88 (now checked
-// above), slope_down 2.14, stairs_down 2.49, rough 2.53 (still over 2 cm: the DISABLED_ tests
-// below; not investigated further).
-// Before (one slot per foot): the "no foot deeper than 2 cm" failed on four. Measured with the
-// velocity-aware speculative margin of the feet (ContactParams::speculative_time 0.01 s,
-// max_margin 0.05 m): at 1e5 env-steps (16:58 UTC, HERD_ROBUSTNESS_FULL=1) deepest foot 2.09 cm
-// stairs_up, 2.19 stairs_down, 2.14 slope_down, 3.67 rough (flat 1.75, slope_up 1.75); at the
-// default 4e4 (16:18 UTC) 2.19 stairs_up, 3.32 stairs_down, 2.86 rough. Why (16:20 UTC, the step loop instrumented per foot):
-// the margin removed the tunnelling (deep events whose contact was inactive the step before: 3-6
-// per 4e4 env-steps without it, 0 with it), and 100 PGS sweeps instead of 30 do not help. Every
-// deep event is a contact that was already active (0.1-1.5 cm) and deepens by 1-2.5 cm in one step
-// at a concave corner: a rough-ground hollow between facets, or the foot of a stair riser. A foot
-// sphere has one contact slot (the closest point), so the solve holds it against one face while it
-// slides into the neighbouring one. Needs more than one contact per foot (the same cause as
-// StandMujoco.DISABLED_RoughWedgedFoot). Not fixed.
-TEST(Robustness, DISABLED_FootDepthStairsDown) { random_actions(terrain::TerrainType::StairsDown, true); }
-TEST(Robustness, DISABLED_FootDepthSlopeDown) { random_actions(terrain::TerrainType::SlopeDown, true); }
+// The 2 cm foot depth holds on every terrain since PGS's sliding diagonal (sim/contact_solver.cpp):
+// at 1e5 env-steps (HERD_ROBUSTNESS_FULL=1) deepest foot flat 0.84 cm, slope_up 0.60, stairs_up 0.68,
+// stairs_down 0.68, slope_down 0.87, rough 0.84 (before: flat 1.75, stairs_down 2.49, slope_down 2.14,
+// rough 1.96). The deep
+// events had been solves ending in a normal/friction cycle with lambda_n = 0 on a penetrating foot.
 
 // dropped upside down (rolled by pi) on flat and rough ground: no crash, finite, every one fallen
 TEST(Robustness, OnItsBack) {
