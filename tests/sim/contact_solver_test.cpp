@@ -235,6 +235,27 @@ TEST(ContactSolver, WarmStartConvergesFaster) {
   EXPECT_LT(error(near), error(cold));
 }
 
+// a sliding contact whose friction lifts its point (A_nt.e > A_nn): the block of a leg sliding on a
+// stair riser under random actions (A_nn 1.357, A_nt (-0.54, 1.82), mu 1). Dividing the normal step
+// by A_nn alone, the normal and tangent steps undo each other (lambda_n back to 0 every other sweep);
+// with the sliding diagonal the step's 30 sweeps meet Coulomb's conditions
+TEST(ContactSolver, CoupledSlidingContactConverges) {
+  sim::Contact<double> c;
+  c.body = 0, c.geom = 0, c.active = true;
+  const double A[9] = {1.357, -0.54, 1.82, -0.54, 1.5, 0.0, 1.82, 0.0, 3.5};
+  const double b[3] = {-1.0, 2.0, -4.0}, target = 0.6, mu = 1.0;
+  double lambda[3] = {0, 0, 0};
+  sim::pgs(&c, 1, A, b, &target, mu, 30, lambda);
+  double w[3];
+  for (int r = 0; r < 3; ++r) w[r] = b[r] + A[3 * r] * lambda[0] + A[3 * r + 1] * lambda[1] + A[3 * r + 2] * lambda[2];
+  const double lt = std::hypot(lambda[1], lambda[2]), wt = std::hypot(w[1], w[2]);
+  EXPECT_GT(lambda[0], 0.1);
+  EXPECT_NEAR(w[0], target, 1e-6);          // the normal row holds its target
+  EXPECT_NEAR(lt, mu * lambda[0], 1e-6);    // sliding: on the cone's rim
+  ASSERT_GT(wt, 0.1);
+  EXPECT_NEAR((lambda[1] * w[1] + lambda[2] * w[2]) / (lt * wt), -1.0, 1e-6);  // opposing the slip
+}
+
 // float gives the double answer on the point contact
 TEST(ContactSolver, FloatMatchesDouble) {
   sim::Model m = box_model(2.0, 0.2, 0.2, 0.2);
