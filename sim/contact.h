@@ -52,9 +52,10 @@ struct ContactParams {
   // slots per sphere geom (1 to 4): 1 = the closest surface point only; each further slot the
   // closest point of one more non-coplanar face of a concave corner (a foot in a hollow or at a stair
   // riser's foot). 4: on level 3 rough ground a foot sphere in a hollow where several facets meet is
-  // held by each of them (the deepest foot over 4e4 / 1e5 random-action env-steps 1.76 / 1.96 cm,
-  // against 2.02 / 1.96 with 3 and 2.03 / 2.53 with 2: tests/sim/robustness_test.cpp); on a plane the
-  // further slots stay empty and cost no solver rows (the same trajectories bit for bit)
+  // held by each of them (before PGS's sliding diagonal: the deepest foot over 4e4 / 1e5 random-action
+  // env-steps 1.76 / 1.96 cm, against 2.02 / 1.96 with 3 and 2.03 / 2.53 with 2; after it 0.84 cm at
+  // 1e5 with 4: tests/sim/robustness_test.cpp); on a plane the further slots stay empty and cost no
+  // solver rows (the same trajectories bit for bit)
   int sphere_contacts = 4;
 };
 

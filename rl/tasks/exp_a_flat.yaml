@@ -26,10 +26,11 @@ env:
   penalty_scale_start: 0.005
   penalty_scale_rate: 0.99
   # the reward weights are rl/locomotion.h's defaults (RewardWeights: SPEC §4, each term times the
-  # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term
+  # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term and IsaacLab foot clearance
   rewards:
     flat_orientation_l2: 5.0
     feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
+    foot_clearance: 1.5  # flat.yaml's measurement (without it the feet shuffle and stub)
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}

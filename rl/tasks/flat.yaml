@@ -44,7 +44,8 @@ env:
     # (herd eval, 256 episodes per bin; 93.8-98.4% at 0.5-1.0 over five seeds of 64; session 4's run:
     # since PPO's per-thread gradient sums the same recipe gives 93.8% and 96.1%)
     feet_air_time: 4.0
-    # tried against this recipe (17 Dec, session 5; 4096 x 300, herd eval 256 episodes, alive at 0.5-1.0 /
+    # tried against this recipe without foot_clearance, on the old solver (17 Dec, session 5;
+    # 4096 x 300, herd eval 256 episodes, alive at 0.5-1.0 /
     # 1.0-1.5 m/s; this recipe: 93.8% / 96.1%): air time 6: 84.4 / 98.8% (0-0.5 m/s: 64%);
     # undesired_contacts 1.0 (legged_gym's): 61.7 / 94.9%; ppo.entropy_coef 0.01: 75.4 / 98.4%;
     # feet_slide 0.25 (IsaacLab's, off by default): 81.6 / 100%. The falls at 0.5-1.0 m/s are slow (0.5-1 s)
@@ -53,6 +54,17 @@ env:
     # 94.5% at 0.8, 90.6% at 1.0, 88.3% at 1.25
     # legged_gym's ANYmal flat "orientation" term, not in the paper's table
     flat_orientation_l2: 5.0
+    # IsaacLab's Spot foot_clearance_reward, not in the paper's table: exp(-sum_f (h_f - 0.1 m)^2
+    # tanh(2 |v_xy,f|) / 0.05) rewards moving feet that lift to 0.1 m. Since PGS's sliding diagonal
+    # (17 Dec, session 6: sliding feet get their full friction) this recipe without it shuffled and
+    # stubbed its feet: herd eval (256 episodes, seed 7; EPTE-SP / alive) 56.3% / 52.3% at 0.5-1.0 and
+    # 32.9% / 71.9% at 1.0-1.5 m/s (the same recipe had 17.1% / 93.8% and 10.8% / 96.1% on the old
+    # solver). Weight 1.0: 14.7% / 97.3%, 9.3% / 100% (seeds 8, 9 at 0.5-1.0: 97.3%, 94.5%);
+    # 1.5: 16.1% / 100%, 7.4% / 99.2% (seeds 8-10: 100% and 97.7-99.2%); 2.0: 28.1% / 99.6% (EPTE-SP
+    # over 25%). Tried instead: feet_slide 0.25: 13.7% / 99.2%, 7.1% / 100% but 73.4% alive at 0-0.5;
+    # feet_slide 0.25 with clearance 1.0: 17.8% / 95.3% (89.8% at seed 9); rsl_rl's symmetry
+    # augmentation (ppo.symmetry.use_data_augmentation, old solver, learning 2x slower): 26.8% / 94.1%
+    foot_clearance: 1.5
   # Hwangbo et al. 2019's cost curriculum (rl/locomotion.h): every cost term and the air time times
   # k_i = 0.005^(0.99^i) at PPO iteration i: 0.005 at the start, 0.14 at 100, 0.49 at 200, 0.77 at 300.
   # Without it the costs of the action noise (torques under the stiff gains, roll/pitch rate, joint

@@ -100,8 +100,11 @@ Drop herd_drop(const sim::Heightfield& f, Spot s, double kp, double kd) {
 // normal contact stays MuJoCo's soft default)
 enum class MjFriction { Default, Coulomb };
 
-Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd, MjFriction fr = MjFriction::Default) {
+// dt: MuJoCo's step (the motor is applied every step)
+Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd, MjFriction fr = MjFriction::Default,
+                 double dt = 0.005) {
   tools::MujocoSceneOptions o;
+  o.dt = dt;
   o.kp = kp;
   o.kd = kd;
   o.window_half = 4.0;
@@ -135,10 +138,11 @@ Drop mujoco_drop(const sim::Heightfield& f, Spot s, double kp, double kd, MjFric
     }
   };
   Drop r;
-  run(200);
+  const int per_second = int(std::lround(1.0 / dt));
+  run(per_second);
   r.z1 = d->qpos[2] - g;
   const std::vector<double> p1 = feet();
-  run(400);
+  run(2 * per_second);
   r.z3 = d->qpos[2] - g;
   const std::vector<double> p3 = feet();
   r.creep = creep_of(p1, p3);
@@ -195,17 +199,17 @@ TEST(StandMujoco, FlatKp300) {
 // pyramidal soft friction lets the feet slip outward while they take the landing's load, more on
 // rough ground's slanted facets; with MuJoCo's elliptic cone and its noslip pass (Coulomb friction
 // that holds, Herd's model) MuJoCo stands within 0.1-1.1 cm of Herd at five of the six drops. The
-// sixth, level 3 at (0, 0), stays 2.2 cm apart: MuJoCo wedges the RH foot between facets with four
-// contacts where Herd's one-contact-per-foot sphere slides 10 cm down into a hollow (a real
-// difference of Herd's model: DISABLED_RoughWedgedFoot below).
+// sixth, level 3 at (0, 0), stays 2.2 cm apart: MuJoCo's own 5 ms step is off there (at 1 ms it
+// stands 0.54 cm from Herd: RoughWedgedFoot below). So the Coulomb reference is MuJoCo at 1 ms, its
+// converged answer (the other five drops move <= 0.21 cm with MuJoCo's dt).
 void rough_drop(int level, Spot s, bool expect_agree) {
   std::mt19937_64 rng(7 + level);
   const sim::Heightfield f = terrain::generate(field_params(), terrain::TerrainType::Rough, level, rng);
-  const Drop h = herd_drop(f, s, 80.0, 2.0), m = mujoco_drop(f, s, 80.0, 2.0, MjFriction::Coulomb);
+  const Drop h = herd_drop(f, s, 80.0, 2.0), m = mujoco_drop(f, s, 80.0, 2.0, MjFriction::Coulomb, 0.001);
   const Drop md = mujoco_drop(f, s, 80.0, 2.0);
   const std::string what = "rough level " + std::to_string(level) + " at (" + std::to_string(s.x) + ", " +
                            std::to_string(s.y) + ") kp 80";
-  report((what + ", MuJoCo Coulomb").c_str(), h, m);
+  report((what + ", MuJoCo Coulomb at 1 ms").c_str(), h, m);
   std::printf("  MuJoCo defaults: z(1 s) %.4f\n", md.z1);
   if (expect_agree) {
     EXPECT_NEAR(h.z1, m.z1, 0.015) << what;
@@ -221,14 +225,19 @@ TEST(StandMujoco, RoughLevel1) {
 TEST(StandMujoco, RoughLevel3) {
   for (Spot s : {Spot{1.3, -0.7}, Spot{-2.1, 1.6}}) rough_drop(3, s, true);
 }
-// DISABLED: Herd 0.468 m, MuJoCo (Coulomb friction) 0.490 m, MuJoCo defaults 0.480 m at 1 s: Herd's
-// RH foot lands at (-0.60, -0.30, 0.044), MuJoCo's at (-0.51, -0.35, 0.085) held by 4 contacts
-// against neighbouring facets; Herd has one contact per foot sphere (the closest point), which
-// cannot wedge a foot between two facets. Needs more than one contact slot per foot.
-// With two slots per foot (the second face of a concave corner, 17:26 UTC): unchanged, Herd 0.4684 m
-// vs MuJoCo (Coulomb) 0.4901 m, defaults 0.4797 m: the second face alone does not hold this foot.
-// With three or four slots per foot (4, the default since 17 Dec, session 5): unchanged, 0.4684 m.
-TEST(StandMujoco, DISABLED_RoughWedgedFoot) { rough_drop(3, Spot{0.0, 0.0}, true); }
+// Herd 0.468 m, MuJoCo (Coulomb friction) 0.490 m at its 5 ms step, MuJoCo defaults 0.480 m at 1 s.
+// Measured 17 Dec 23:40 UTC (per foot every 5 ms): not a Herd contact bug and not chaos (1 mm drop
+// shifts move z(1 s) <= 1.3 mm in either engine). MuJoCo at its 5 ms step is not converged in dt:
+// Herd 0.4684 / 0.4684 / 0.4681 / 0.4679 m at dt 5 / 2.5 / 1 / 0.5 ms, MuJoCo (Coulomb) 0.4901 /
+// 0.4747 / 0.4738 / 0.4742 m. At 5 ms MuJoCo's RH foot, wedged in a V groove (faces n_x -0.37 and
+// +0.38), loses its contact for one step at 0.170 s (gap 0.1 mm, MuJoCo's margin 0), the loaded leg
+// drives it 1.05 cm into the ground in 5 ms (577 N, 6 prism contacts, three tilted -y by 0.45-0.6
+// where the faces tilt 0.04-0.14), and it slides 4.4 cm down the groove. Herd and MuJoCo at 1 ms
+// keep it in the groove; on the rebound it lifts off (0.45-0.47 s), lands on a 45.3 deg facet (tan > mu 1)
+// and slides into the hollow: RH foot at 1 s Herd (-0.604, -0.303, 0.046), MuJoCo 1 ms (-0.586,
+// -0.293, 0.047), 5 ms (-0.508, -0.352, 0.085). Against MuJoCo at 1 ms this drop agrees (0.54 cm; 3 s:
+// 0.4637 vs 0.4671); the other five rough drops move <= 0.21 cm with MuJoCo's dt.
+TEST(StandMujoco, RoughWedgedFoot) { rough_drop(3, Spot{0.0, 0.0}, true); }
 
 // level 2 and 3 stairs, up and down: on the platform, and half on the first step edge (base over the
 // edge at 1.5 m: the platform is 3 m wide), straight and at 45 degrees across the corner.
