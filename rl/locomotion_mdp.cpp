@@ -136,10 +136,9 @@ FootMotion foot_motion(const sim::Model& m, const std::array<int, 4>& foot_geoms
   FootMotion out;
   for (int f = 0; f < 4; ++f) {
     const int g = foot_geoms[f];
-    const sim::Pose<double>& X = k.X_world[m.geom_body[g]];
-    const sim::Vec3<double> vc = X.R * sim::geom_centre_velocity(m, k, g);
+    const sim::Vec3<double> vc = k.X_world[m.geom_body[g]].R * sim::geom_centre_velocity(m, k, g);
     out.speed_xy[f] = std::hypot(vc.x, vc.y);
-    out.centre[f] = X.R * sim::Vec3<double>{m.geom_pos[g][0], m.geom_pos[g][1], m.geom_pos[g][2]} + X.p;
+    out.centre[f] = sim::geom_pose(m, k, g).p;
   }
   return out;
 }

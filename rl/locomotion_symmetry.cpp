@@ -5,27 +5,12 @@
 
 #include "rl/locomotion.h"
 #include "robot/anymal_d.h"
+#include "sim/kinematics.h"
 #include "terrain/height_scan.h"
 
 namespace rl {
 
 namespace {
-
-// row-major 3x3 times 3x3 and times a vector
-sim::Mat3d mul(const sim::Mat3d& a, const sim::Mat3d& b) {
-  sim::Mat3d c{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) c[3 * i + j] += a[3 * i + k] * b[3 * k + j];
-  return c;
-}
-
-sim::Vec3d mul(const sim::Mat3d& a, const sim::Vec3d& x) {
-  sim::Vec3d y{};
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) y[i] += a[3 * i + k] * x[k];
-  return y;
-}
 
 // the name of the other side's joint: LF_x <-> RF_x, LH_x <-> RH_x
 std::string other_side(const std::string& name) {
@@ -39,10 +24,13 @@ std::string other_side(const std::string& name) {
 }  // namespace
 
 std::vector<std::pair<int, float>> joint_mirror(const sim::Model& m) {
-  // each body's rotation base <- body at q = 0 (joint i moves body i + 1)
-  std::vector<sim::Mat3d> rot(m.nbody);
-  rot[0] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int b = 1; b < m.nbody; ++b) rot[b] = mul(rot[m.body_parent[b]], m.body_rot[b]);
+  // each body's pose at q = 0 with the base at the identity: base <- body (joint i moves body i + 1)
+  std::vector<double> q(size_t(m.nq), 0.0);
+  q[3] = 1.0;
+  const std::vector<sim::Pose<double>> X = sim::body_poses(m, q);
+  auto axis = [&](int j) {
+    return X[size_t(j + 1)].R * sim::Vec3<double>{m.jnt_axis[j][0], m.jnt_axis[j][1], m.jnt_axis[j][2]};
+  };
   std::vector<std::pair<int, float>> out(m.njnt);
   for (int j = 0; j < m.njnt; ++j) {
     const std::string other = other_side(m.jnt_name[j]);
@@ -52,14 +40,12 @@ std::vector<std::pair<int, float>> joint_mirror(const sim::Model& m) {
       throw std::invalid_argument("locomotion symmetry: joint \"" + m.jnt_name[j] + "\" has no mirror joint \"" + other + "\"");
     // a rotation by q about axis a mirrors (y -> -y) to a rotation by -q about (a_x, -a_y, a_z), an
     // axial vector: the mirror joint's q' = -q when its axis is M a, q' = q when it is -M a
-    const sim::Vec3d a = mul(rot[j + 1], m.jnt_axis[j]);
-    const sim::Vec3d b = mul(rot[k + 1], m.jnt_axis[k]);
-    const sim::Vec3d ma = {a[0], -a[1], a[2]};
-    const double dot = ma[0] * b[0] + ma[1] * b[1] + ma[2] * b[2];
-    if (std::abs(std::abs(dot) - 1.0) > 1e-6)
+    const sim::Vec3<double> a = axis(j), b = axis(k);
+    const double cosine = sim::dot(sim::Vec3<double>{a.x, -a.y, a.z}, b);  // (M a) . b
+    if (std::abs(std::abs(cosine) - 1.0) > 1e-6)
       throw std::invalid_argument("locomotion symmetry: the axis of joint \"" + other + "\" is not the mirror of \"" +
-                                  m.jnt_name[j] + "\"'s (cosine " + std::to_string(dot) + ")");
-    out[j] = {k, dot > 0 ? -1.0f : 1.0f};
+                                  m.jnt_name[j] + "\"'s (cosine " + std::to_string(cosine) + ")");
+    out[j] = {k, cosine > 0 ? -1.0f : 1.0f};
   }
   return out;
 }

@@ -37,6 +37,9 @@ double clip_grad_norm(std::span<S> a, std::span<S> b, double max_norm) {
 
 namespace {
 
+// minibatch columns per sample: 2 with the symmetry augmentation (each sample and its mirror)
+int minibatch_copies(const PpoConfig& cfg) { return cfg.symmetry.use_data_augmentation ? 2 : 1; }
+
 int max_batch_of(const PpoConfig& cfg, int num_envs) {
   validate(cfg);
   if (num_envs < 1) throw std::invalid_argument("rl::Ppo: num_envs " + std::to_string(num_envs) + " must be >= 1");
@@ -44,8 +47,7 @@ int max_batch_of(const PpoConfig& cfg, int num_envs) {
   if (cfg.num_mini_batches > batch)
     throw std::invalid_argument("ppo config: num_mini_batches = " + std::to_string(cfg.num_mini_batches) +
                                 " exceeds the batch of " + std::to_string(batch) + " samples");
-  const int copies = cfg.symmetry.use_data_augmentation ? 2 : 1;
-  return std::max(num_envs, copies * (batch / cfg.num_mini_batches));
+  return std::max(num_envs, minibatch_copies(cfg) * (batch / cfg.num_mini_batches));
 }
 
 }  // namespace
@@ -58,7 +60,7 @@ Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs,
               cfg.critic_hidden, cfg.init_noise_std, max_batch_of(cfg, num_envs)),
       optimizer_(policy_.params().size(), cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps),
       storage_(num_envs, cfg.num_steps_per_env, num_obs, num_critic_obs, num_actions),
-      mb_(storage_.make_minibatch(cfg.num_mini_batches, cfg.symmetry.use_data_augmentation ? 2 : 1)),
+      mb_(storage_.make_minibatch(cfg.num_mini_batches, minibatch_copies(cfg))),
       lr_(cfg.learning_rate),
       infer_obs_(MatX<S>::Zero(num_obs, policy_.max_batch())),
       last_critic_obs_(MatX<S>::Zero(storage_.num_critic_obs(), num_envs)),
@@ -88,14 +90,24 @@ void Ppo<S>::set_symmetry(const Symmetry& sym) {
   sym.actions.validate(policy_.num_actions(), "action mirror");
   sym_ = sym;
   has_symmetry_ = true;
-  // raw observations until update() takes the normalizers' statistics
-  obs_mirror_.set(sym_.obs, nullptr, nullptr, 0.0);
-  if (storage_.separate_critic_obs()) critic_obs_mirror_.set(sym_.critic_obs, nullptr, nullptr, 0.0);
+  refresh_mirrors();
+}
+
+template <class S>
+void Ppo<S>::require_symmetry() const {
+  if (!has_symmetry_) throw std::logic_error("rl::Ppo: ppo.symmetry is on but the task gave no mirror maps (set_symmetry)");
+}
+
+template <class S>
+void Ppo<S>::refresh_mirrors() {
+  obs_mirror_.set(sym_.obs, obs_norm_ ? &*obs_norm_ : nullptr);
+  if (storage_.separate_critic_obs())
+    critic_obs_mirror_.set(sym_.critic_obs, critic_obs_norm_ ? &*critic_obs_norm_ : nullptr);
 }
 
 template <class S>
 void Ppo<S>::augment(Minibatch<S>& mb) {
-  if (!has_symmetry_) throw std::logic_error("rl::Ppo: ppo.symmetry is on but the task gave no mirror maps (set_symmetry)");
+  require_symmetry();
   const int B = mb.originals;
   if (mb.size != 2 * B) throw std::invalid_argument("rl::Ppo::augment: a minibatch of " + std::to_string(mb.size) +
                                                     " columns for " + std::to_string(B) + " samples and their mirrors");
@@ -341,18 +353,9 @@ PpoStats Ppo<S>::update(Rng& rng) {
   VecX<S>& g = policy_.grads();
   const bool augmented = cfg_.symmetry.use_data_augmentation;
   if (augmented) {
-    if (!has_symmetry_) throw std::logic_error("rl::Ppo: ppo.symmetry is on but the task gave no mirror maps (set_symmetry)");
+    require_symmetry();
     // the stored observations are normalized: mirror them through the normalizers' current statistics
-    if (obs_norm_)
-      obs_mirror_.set(sym_.obs, &obs_norm_->mean(), &obs_norm_->std(), obs_norm_->eps());
-    else
-      obs_mirror_.set(sym_.obs, nullptr, nullptr, 0.0);
-    if (storage_.separate_critic_obs()) {
-      if (critic_obs_norm_)
-        critic_obs_mirror_.set(sym_.critic_obs, &critic_obs_norm_->mean(), &critic_obs_norm_->std(), critic_obs_norm_->eps());
-      else
-        critic_obs_mirror_.set(sym_.critic_obs, nullptr, nullptr, 0.0);
-    }
+    refresh_mirrors();
   }
   for (int epoch = 0; epoch < cfg_.num_learning_epochs; ++epoch) {
     if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M);

@@ -106,6 +106,10 @@ class Ppo {
 
  private:
   void check_finite(const S* x, int rows, const char* what) const;
+  // throws std::logic_error when cfg.symmetry is on and set_symmetry was not called
+  void require_symmetry() const;
+  // the mirrors of the stored (normalized) observations from the normalizers' current statistics
+  void refresh_mirrors();
 
   PpoConfig cfg_;
   int num_envs_;

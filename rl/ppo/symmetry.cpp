@@ -34,17 +34,17 @@ void SignedPermutation::validate(int n, const std::string& what) const {
 }
 
 template <class S>
-void NormalizedMirror<S>::set(const SignedPermutation& m, const VecX<S>* mean, const VecX<S>* std, double eps) {
+void NormalizedMirror<S>::set(const SignedPermutation& m, const EmpiricalNormalizer<S>* norm) {
   const int n = m.size();
   perm = m.perm;
   a.resize(n);
   b.resize(n);
   for (int i = 0; i < n; ++i) {
     const int p = m.perm[i];
-    if (mean && std) {
-      const double si = double((*std)[i]) + eps, sp = double((*std)[p]) + eps;
+    if (norm) {
+      const double si = double(norm->std()[i]) + norm->eps(), sp = double(norm->std()[p]) + norm->eps();
       a[i] = S(m.sign[i] * sp / si);
-      b[i] = S((m.sign[i] * double((*mean)[p]) - double((*mean)[i])) / si);
+      b[i] = S((m.sign[i] * double(norm->mean()[p]) - double(norm->mean()[i])) / si);
     } else {
       a[i] = S(m.sign[i]);
       b[i] = S(0);

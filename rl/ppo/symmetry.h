@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rl/ppo/mlp.h"
+#include "rl/ppo/normalizer.h"
 
 namespace rl {
 
@@ -36,8 +37,8 @@ template <class S>
 struct NormalizedMirror {
   std::vector<int> perm;
   VecX<S> a, b;
-  // mean / std empty: no normalizer
-  void set(const SignedPermutation& m, const VecX<S>* mean, const VecX<S>* std, double eps);
+  // norm nullptr: no normalizer
+  void set(const SignedPermutation& m, const EmpiricalNormalizer<S>* norm);
   void apply(const S* x, S* y) const {
     for (int i = 0; i < int(perm.size()); ++i) y[i] = a[i] * x[perm[i]] + b[i];
   }

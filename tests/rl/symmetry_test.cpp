@@ -9,6 +9,7 @@
 #include "rl/locomotion.h"
 #include "rl/ppo/rng.h"
 #include "robot/anymal_d.h"
+#include "sim/collision.h"
 #include "sim/kinematics.h"
 #include "terrain/height_scan.h"
 
@@ -17,16 +18,6 @@ namespace {
 const sim::Model& model() {
   static const sim::Model m = robot::load_anymal_d();
   return m;
-}
-
-// world position of a geom's centre
-std::array<double, 3> geom_pos(const sim::Model& m, const std::vector<sim::Pose<double>>& X, int g) {
-  const sim::Pose<double>& p = X[size_t(m.geom_body[g])];
-  std::array<double, 3> out = {p.p.x, p.p.y, p.p.z};
-  for (int i = 0; i < 3; ++i) {
-    for (int k = 0; k < 3; ++k) out[i] += p.R(i, k) * m.geom_pos[g][k];
-  }
-  return out;
 }
 
 TEST(LocomotionSymmetry, AnymalJointPairsAndSigns) {
@@ -48,6 +39,7 @@ TEST(LocomotionSymmetry, MirroredJointAnglesMirrorTheFeet) {
   const auto jm = rl::joint_mirror(m);
   const std::array<int, 4> feet = robot::anymal_d_foot_geoms(m);
   const std::vector<double> q0 = robot::anymal_d_default_joint_angles(m);
+  sim::Kinematics<double> k(m), km(m);
   rl::Rng rng(3);
   double worst = 0;
   for (int trial = 0; trial < 50; ++trial) {
@@ -56,12 +48,13 @@ TEST(LocomotionSymmetry, MirroredJointAnglesMirrorTheFeet) {
     q[3] = qm[3] = 1.0;
     for (int j = 0; j < 12; ++j) q[size_t(7 + j)] = q0[size_t(j)] + rng.uniform(-0.6, 0.6);
     for (int j = 0; j < 12; ++j) qm[size_t(7 + jm[j].first)] = jm[j].second * q[size_t(7 + j)];
-    const auto X = sim::body_poses(m, q), Xm = sim::body_poses(m, qm);
+    sim::forward_kinematics(m, k, q.data());
+    sim::forward_kinematics(m, km, qm.data());
     // foot f's mirror is the foot of the mirror leg (LF <-> RF: 0 <-> 1, LH <-> RH: 2 <-> 3)
     for (int f = 0; f < 4; ++f) {
-      const auto p = geom_pos(m, X, feet[size_t(f)]);
-      const auto pm = geom_pos(m, Xm, feet[size_t(f ^ 1)]);
-      worst = std::max({worst, std::abs(pm[0] - p[0]), std::abs(pm[1] + p[1]), std::abs(pm[2] - p[2])});
+      const sim::Vec3<double> p = sim::geom_pose(m, k, feet[size_t(f)]).p;
+      const sim::Vec3<double> pm = sim::geom_pose(m, km, feet[size_t(f ^ 1)]).p;
+      worst = std::max({worst, std::abs(pm.x - p.x), std::abs(pm.y + p.y), std::abs(pm.z - p.z)});
     }
   }
   // the lumped description is left-right symmetric to its printed digits
