@@ -148,6 +148,7 @@ void validate(const CurriculumConfig& c, const TaskSpace& space) {
   s.beta = c.beta;
   s.floor = c.floor;
   s.sc = c.sc;
+  s.plr = c.plr;
   validate(s, space);
   if (c.stage_length < 1)
     throw std::invalid_argument("curriculum.stage_length = " + std::to_string(c.stage_length) + ": needs >= 1");
@@ -170,6 +171,7 @@ Curriculum::Curriculum(TaskSpace space, CurriculumConfig config)
   strategy_.beta = config_.beta;
   strategy_.floor = config_.floor;
   strategy_.sc = config_.sc;
+  strategy_.plr = config_.plr;
   if (strategy_.kind == StrategyKind::Sc) sc_dim_ = space_.dim_index(config_.sc.dim);
   update_distribution();
 }

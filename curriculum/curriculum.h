@@ -31,6 +31,7 @@ struct CurriculumConfig {
   int stage_length = 5;         // PPO iterations per curriculum stage
   EstimatorConfig estimator;    // how R_j is estimated from few episodes, and unsampled tasks
   ScConfig sc;                  // SC's schedule
+  PlrConfig plr;                // PLR's prioritization (rank by default)
   std::uint64_t seed = 1;       // task sampling and command RNG
 };
 

@@ -38,6 +38,10 @@ void validate(const StrategyConfig& c, const TaskSpace& space) {
     throw std::invalid_argument("curriculum.beta = " + num(c.beta) + ": needs a finite beta > 0");
   if (!(c.floor >= 0.0 && c.floor < 1.0))
     throw std::invalid_argument("curriculum.floor = " + num(c.floor) + ": needs 0 <= floor < 1");
+  if (c.plr.prioritization != "rank" && c.plr.prioritization != "softmax")
+    throw std::invalid_argument("curriculum.plr.prioritization = '" + c.plr.prioritization + "': expected rank or softmax");
+  if (!(std::isfinite(c.plr.beta) && c.plr.beta > 0.0))
+    throw std::invalid_argument("curriculum.plr.beta = " + num(c.plr.beta) + ": needs a finite beta > 0");
   if (c.kind != StrategyKind::Sc) return;
   const ScConfig& sc = c.sc;
   if (!space.has_dim(sc.dim))
@@ -108,6 +112,28 @@ void softmax_with_floor(const std::vector<double>& score, double beta, double fl
   for (std::size_t i = 0; i < n; ++i) c[i] = (1.0 - floor) * c[i] / sum + floor * uniform;
 }
 
+void rank_with_floor(const std::vector<double>& score, double beta, double floor, std::vector<double>& c) {
+  const std::size_t n = score.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return score[a] > score[b]; });
+  c.assign(n, 0.0);
+  double sum = 0.0;
+  for (std::size_t lo = 0; lo < n;) {
+    std::size_t hi = lo + 1;
+    while (hi < n && score[order[hi]] == score[order[lo]]) ++hi;
+    // h = (1 / rank)^(1 / beta), averaged over the tied ranks lo + 1 .. hi
+    double h = 0.0;
+    for (std::size_t r = lo; r < hi; ++r) h += std::pow(1.0 / static_cast<double>(r + 1), 1.0 / beta);
+    h /= static_cast<double>(hi - lo);
+    for (std::size_t r = lo; r < hi; ++r) c[order[r]] = h;
+    sum += h * static_cast<double>(hi - lo);
+    lo = hi;
+  }
+  const double uniform = 1.0 / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) c[i] = (1.0 - floor) * c[i] / sum + floor * uniform;
+}
+
 void sc_distribution(const ScConfig& sc, const TaskSpace& space, double k, std::vector<double>& c) {
   const int d = space.dim_index(sc.dim);
   const DimensionConfig& dim = space.dim(d);
@@ -135,7 +161,10 @@ void compute_distribution(const StrategyConfig& config, const TaskSpace& space, 
   }
   std::vector<double> score;
   strategy_scores(config.kind, reward, gae, score);
-  softmax_with_floor(score, config.beta, config.floor, c);
+  if (config.kind == StrategyKind::Plr && config.plr.prioritization == "rank")
+    rank_with_floor(score, config.plr.beta, config.floor, c);
+  else
+    softmax_with_floor(score, config.beta, config.floor, c);
 }
 
 }  // namespace curriculum

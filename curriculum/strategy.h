@@ -1,7 +1,9 @@
 // The curricula of SPEC section 5 as task-sampling distributions c over a TaskSpace.
 //   lp       LP-ACRL  c_{j+1} = softmax(LP_j / beta),  LP_j = R_j - R_{j-1}     (paper, eq. LP-ACRL)
 //   alp      ALP      softmax(|R_j - R_{j-1}| / beta)                          (Portelas et al. 2019)
-//   plr      PLR      softmax(S / beta), S = the task's mean |GAE| per episode  (Jiang et al. 2021)
+//   plr      PLR      S = the task's mean |GAE| per episode (Jiang et al. 2021), by default ranked:
+//                     c ∝ (1 / rank(S))^(1 / plr.beta) (their eq. 2, scale-free); plr.prioritization
+//                     softmax gives the paper's softmax(S / beta)
 //   lrpc     LRPC     softmax(-R_j / beta)
 //   sc       SC       |v_x,max|(k) = 1 + 3 / (1 + exp(-0.002 (k - 1000))), commands uniform in range
 //   uniform  Uniform  1 / N
@@ -43,11 +45,18 @@ struct ScConfig {
 };
 double sc_max(const ScConfig& sc, double k);
 
+// PLR's prioritization: rank (Jiang et al. 2021: h = 1 / rank(S), c ∝ h^(1 / beta)) or softmax(S / beta)
+struct PlrConfig {
+  std::string prioritization = "rank";  // rank | softmax
+  double beta = 1.0;                    // rank: the exponent's temperature (1: c ∝ 1 / rank)
+};
+
 struct StrategyConfig {
   StrategyKind kind = StrategyKind::LpAcrl;
   double beta = 1.0;   // softmax temperature, in the units of the score (episodic reward for lp/alp/lrpc)
   double floor = 0.1;  // total probability mass mixed in uniformly, in [0, 1)
   ScConfig sc;
+  PlrConfig plr;
 };
 
 // throws std::invalid_argument naming the key and value (beta, floor, sc.*; sc.dim must be a
@@ -61,6 +70,10 @@ void strategy_scores(StrategyKind kind, const TaskStats& reward, const TaskStats
 
 // c = (1 - floor) softmax(score / beta) + floor / N (max-shifted, so any finite score is safe)
 void softmax_with_floor(const std::vector<double>& score, double beta, double floor, std::vector<double>& c);
+
+// c = (1 - floor) h / sum(h) + floor / N, h_i = (1 / rank_i)^(1 / beta), rank 1 the largest score;
+// tied scores share the mean h of the ranks they span (all tied: uniform)
+void rank_with_floor(const std::vector<double>& score, double beta, double floor, std::vector<double>& c);
 
 // SC's distribution at PPO iteration k (see above)
 void sc_distribution(const ScConfig& sc, const TaskSpace& space, double k, std::vector<double>& c);

@@ -42,6 +42,8 @@ struct EnvBook {
   double last_joint_vel[12] = {};
   double sums[kNumRewardTerms] = {};
   double reward_sum = 0.0;   // the step rewards as handed to PPO
+  double full_weight_sum = 0.0;  // the step rewards at penalty_scale 1 (the curricula's signal)
+  int32_t partial = 0;       // 1: started mid-way by randomize_episode_lengths
   FeetAirTimeFiltered feet;  // legged_gym's air time (air_time_mode policy_step)
   EnvRng rng;
 };
@@ -65,6 +67,7 @@ struct LocomotionImpl {
   std::vector<double> q_default;
   std::vector<EnvBook> book;
   std::vector<float> obs, rew, targets;
+  std::vector<double> rew_full;  // the last step's rewards at penalty_scale 1
   std::vector<uint8_t> done, timeout, term;
   std::vector<StepTrace> traces;
   std::vector<EpisodeRecord> finished;
@@ -76,7 +79,7 @@ struct LocomotionImpl {
         foot_geoms(robot::anymal_d_foot_geoms(m)), kin(size_t(pool.size()), sim::Kinematics<double>(m)),
         phys(m, c, num_envs, threads, first_field(t).res()),
         q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
-        rew(num_envs), targets(size_t(num_envs) * kNumActions), done(num_envs), timeout(num_envs),
+        rew(num_envs), targets(size_t(num_envs) * kNumActions), rew_full(num_envs), done(num_envs), timeout(num_envs),
         term(num_envs), traces(num_envs) {
     finished.reserve(n);
     for (int e = 0; e < n; ++e) {
@@ -120,6 +123,8 @@ struct LocomotionImpl {
     std::fill(std::begin(b.last_joint_vel), std::end(b.last_joint_vel), 0.0);
     std::fill(std::begin(b.sums), std::end(b.sums), 0.0);
     b.reward_sum = 0.0;
+    b.full_weight_sum = 0.0;
+    b.partial = 0;
     b.feet = FeetAirTimeFiltered{};
     // spawn: uniform in the terrain's spawn square, base at spawn height above the surface
     const double half = terrain->spawn_half_extent(info.terrain);
@@ -202,7 +207,8 @@ struct LocomotionImpl {
     else
       in.air_time_sum = double(phys.touchdown_air(e)) - phys.touchdowns(e) * cfg.air_time_target;
     std::array<double, kNumRewardTerms> r;
-    reward_terms(cfg, in, dt(), r);
+    double full = 0.0;
+    reward_terms(cfg, in, dt(), r, &full);
     double total = 0;
     for (int k = 0; k < kNumRewardTerms; ++k) total += r[k], b.sums[k] += r[k];
     for (int j = 0; j < 12; ++j) b.last_action[j] = a[j], b.last_joint_vel[j] = v[6 + j];
@@ -212,6 +218,9 @@ struct LocomotionImpl {
     const double given = finite ? (cfg.only_positive_rewards ? std::max(total, 0.0) : total) : 0.0;
     rew[e] = float(given);
     b.reward_sum += given;
+    const double given_full = finite ? (cfg.only_positive_rewards ? std::max(full, 0.0) : full) : 0.0;
+    rew_full[e] = given_full;
+    b.full_weight_sum += given_full;
     term[e] = terminated;
     timeout[e] = !terminated && b.length >= max_len();
     done[e] = terminated || timeout[e];
@@ -251,6 +260,7 @@ int Locomotion::max_episode_length() const { return impl_->max_len(); }
 const LocomotionConfig& Locomotion::config() const { return impl_->cfg; }
 const float* Locomotion::observations() const { return impl_->obs.data(); }
 const float* Locomotion::rewards() const { return impl_->rew.data(); }
+const double* Locomotion::full_weight_rewards() const { return impl_->rew_full.data(); }
 const uint8_t* Locomotion::dones() const { return impl_->done.data(); }
 const uint8_t* Locomotion::time_outs() const { return impl_->timeout.data(); }
 const std::vector<EpisodeRecord>& Locomotion::finished() const { return impl_->finished; }
@@ -287,6 +297,7 @@ void Locomotion::randomize_episode_lengths() {
     const int k = std::min(I.max_len() - 1, int(b.rng.uniform() * I.max_len()));
     b.push_next += k - b.length;
     b.length = k;
+    b.partial = 1;
   }
 }
 
@@ -321,6 +332,8 @@ void Locomotion::step(const float* actions) {
     r.time_out = I.timeout[e];
     for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k];
     r.reward = b.reward_sum;
+    r.full_weight_reward = b.full_weight_sum;
+    r.partial = b.partial != 0;
     r.command = {b.command[0], b.command[1], b.command[2]};
     I.finished.push_back(r);
     b.task = I.source->next_task(e);
@@ -333,9 +346,9 @@ void Locomotion::step(const float* actions) {
 
 std::string Locomotion::save_state() const {
   const LocomotionImpl& I = *impl_;
-  std::string out = "HERDLOCO4";
+  std::string out = "HERDLOCO5";
   auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
-  // format 4: the reward-term count and the per-env record size follow the sizes (format 3 had neither)
+  // format 5: the header holds the sizes, the reward-term count and the per-env record size
   const int32_t hdr[4] = {I.n, I.nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))};
   put(hdr, sizeof hdr);
   put(I.book.data(), I.book.size() * sizeof(EnvBook));
@@ -358,7 +371,11 @@ void Locomotion::load_state(const std::string& blob) {
     throw std::runtime_error("locomotion state: format 3, written by a Herd before the feet_slide reward term "
                              "and four foot contact slots (17 Dec); this build reads format 4: start a new run, "
                              "or resume with the Herd that wrote it");
-  if (std::memcmp(magic, "HERDLOCO4", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
+  if (std::memcmp(magic, "HERDLOCO4", 9) == 0)
+    throw std::runtime_error("locomotion state: format 4, written by a Herd before the curricula read the full-weight "
+                             "episode reward (21 Dec); this build reads format 5: start a new run, or resume with "
+                             "the Herd that wrote it");
+  if (std::memcmp(magic, "HERDLOCO5", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
   int32_t hdr[4];
   get(hdr, sizeof hdr);
   if (hdr[0] != I.n || hdr[1] != I.nobs)

@@ -177,9 +177,10 @@ struct RewardInput {
   double foot_clearance = 0.0;                 // sum_f (h_f - h*)^2 tanh(k |v_xy,f|), m^2
   double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
-// out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms)
+// out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms);
+// full_weight (optional) gets the step's total at penalty_scale 1, summed in term order
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
-                  std::array<double, kNumRewardTerms>& out);
+                  std::array<double, kNumRewardTerms>& out, double* full_weight = nullptr);
 // each foot sphere's centre (world) and |v_xy| of it, LF, RF, LH, RH (foot_geoms,
 // robot::anymal_d_foot_geoms), from q and v (sim's conventions) through forward kinematics into k:
 // what the feet_slide and foot_clearance terms read
@@ -233,6 +234,8 @@ struct EpisodeRecord {
   int length = 0;                  // policy steps
   bool terminated = false, time_out = false;
   double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
+  double full_weight_reward = 0.0; // the same sum at penalty_scale 1: the reward evaluation and the curricula read
+  bool partial = false;            // started mid-way by randomize_episode_lengths (init_at_random_ep_len)
   std::array<double, kNumRewardTerms> terms{};
   std::array<double, 3> command{};
 };
@@ -275,6 +278,7 @@ class Locomotion {
 
   const float* observations() const;   // num_obs x N
   const float* rewards() const;        // N
+  const double* full_weight_rewards() const;  // N: the last step's rewards at penalty_scale 1 (same clip)
   const uint8_t* dones() const;        // N
   const uint8_t* time_outs() const;    // N
   const std::vector<EpisodeRecord>& finished() const;  // episodes that ended in the last step

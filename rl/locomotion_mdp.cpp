@@ -95,7 +95,8 @@ void write_observation(const LocomotionConfig& c, const ObsInput& in, float* out
   }
 }
 
-void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, std::array<double, kNumRewardTerms>& out) {
+void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, std::array<double, kNumRewardTerms>& out,
+                  double* full_weight) {
   const RewardWeights& w = c.rewards;
   auto sq = [](double x) { return x * x; };
   auto sum_sq = [&](const std::array<double, 12>& a) {
@@ -124,10 +125,13 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kFeetSlide] = -w.feet_slide * in.feet_slide;
   out[kFootClearance] = w.foot_clearance * std::exp(-in.foot_clearance / c.foot_clearance_std);
   // every term but the two tracking terms is a cost under the curriculum factor
+  double full = 0.0;
   for (int k = 0; k < kNumRewardTerms; ++k) {
     out[k] *= dt;
+    full += out[k];
     if (k != kTrackLinVelXy && k != kTrackAngVelZ) out[k] *= in.penalty_scale;
   }
+  if (full_weight) *full_weight = full;
 }
 
 FootMotion foot_motion(const sim::Model& m, const std::array<int, 4>& foot_geoms, sim::Kinematics<double>& k,

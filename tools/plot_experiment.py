@@ -156,15 +156,28 @@ def plot_rewards(out, exp, data, names):
     fig, axes = panel_grid(len(groups))
     for g, (title, tasks) in enumerate(groups):
         ax = axes.flat[g]
+        drawn = 0
         for m, runs in data.items():
             n = common_len(runs)
             x = runs[0]["iterations"][:n]
-            band(ax, x, [mean_over(ffill(r["reward"][:n]), tasks) for r in runs], m)
+            ys = [mean_over(ffill(r["reward"][:n]), tasks) for r in runs]
+            if not np.isfinite(np.asarray(ys, dtype=float)).any():
+                continue  # no finished episode of these tasks in any stage yet
+            band(ax, x, ys, m)
+            drawn += 1
+        if not drawn:
+            ax.text(0.5, 0.5, "no finished episode of these tasks yet", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8, color="0.4")
+            ax.set_xticks([])
+            ax.set_yticks([])
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3)
     for ax in axes[:, 0]:
         ax.set_ylabel("episodic reward")
-    axes.flat[0].legend(fontsize=8)
+    for ax in axes.flat:
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=8)
+            break
     fig.suptitle("%s: per-task episodic reward (mean over seeds, band = min-max)" % exp)
     fig.tight_layout()
     path = os.path.join(out, "reward_per_task.png")

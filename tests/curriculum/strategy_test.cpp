@@ -79,7 +79,9 @@ TEST(Strategy, AlpHandComputed) {
 TEST(Strategy, PlrAndLrpcHandComputed) {
   Fixture f;
   std::vector<double> c;
-  compute_distribution(cfg(StrategyKind::Plr, 0.25, 0.0), f.space, f.reward, f.gae, 0, c);
+  StrategyConfig plr = cfg(StrategyKind::Plr, 0.25, 0.0);
+  plr.plr.prioritization = "softmax";  // the paper's form; the default rank is tested below
+  compute_distribution(plr, f.space, f.reward, f.gae, 0, c);
   expect_distribution(c, softmax({0.5, 1.0, 0.0, 2.0}, 0.25));
   compute_distribution(cfg(StrategyKind::Lrpc, 1.0, 0.0), f.space, f.reward, f.gae, 0, c);
   expect_distribution(c, softmax({-2.0, -2.0, -1.0, -4.5}, 1.0));
@@ -189,4 +191,65 @@ TEST(Strategy, ValidationNamesKey) {
   EXPECT_NE(message(cfg(StrategyKind::LpAcrl, 1.0, 1.0)).find("floor = 1"), std::string::npos);
   EXPECT_NE(message(cfg(StrategyKind::Sc, 1.0, 0.0)).find("sc.dim = 'vx'"), std::string::npos);  // no vx in B
   EXPECT_EQ(message(cfg(StrategyKind::LpAcrl, 1.0, 0.0)), "");
+}
+
+// PLR's rank prioritization (Jiang et al. 2021): c ∝ (1 / rank)^(1 / beta), scale-free, ties shared
+TEST(Strategy, RankPrioritization) {
+  std::vector<double> c;
+  rank_with_floor({0.3, 0.01, 0.1}, 1.0, 0.0, c);
+  const double z = 1.0 + 1.0 / 2 + 1.0 / 3;
+  EXPECT_NEAR(c[0], 1.0 / z, 1e-15);
+  EXPECT_NEAR(c[2], 0.5 / z, 1e-15);
+  EXPECT_NEAR(c[1], (1.0 / 3) / z, 1e-15);
+  // the same order at another scale gives the same distribution: PLR's |GAE| shrinks over training
+  std::vector<double> big;
+  rank_with_floor({300.0, 10.0, 100.0}, 1.0, 0.0, big);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c[i], big[i]);
+  // beta 0.5 squares h; the floor mixes uniform mass in
+  rank_with_floor({0.3, 0.01, 0.1}, 0.5, 0.3, c);
+  const double z2 = 1.0 + 0.25 + 1.0 / 9;
+  EXPECT_NEAR(c[0], 0.7 / z2 + 0.1, 1e-15);
+  EXPECT_NEAR(c[1], 0.7 / 9 / z2 + 0.1, 1e-15);
+  // ties share the mean h of their ranks; all tied is uniform
+  rank_with_floor({0.2, 0.2, 0.1}, 1.0, 0.0, c);
+  EXPECT_EQ(c[0], c[1]);
+  EXPECT_NEAR(c[0], 0.75 / z, 1e-15);
+  rank_with_floor({0.5, 0.5, 0.5, 0.5}, 1.0, 0.1, c);
+  for (double x : c) EXPECT_NEAR(x, 0.25, 1e-15);
+}
+
+// PLR's distribution is the ranked one by default, the softmax one on request; bad keys are named
+TEST(Strategy, PlrPrioritizationConfig) {
+  TaskSpaceConfig tc;
+  DimensionConfig d;
+  d.name = "vx";
+  d.kind = DimKind::Continuous;
+  d.lo = 0.0, d.hi = 1.5, d.cells = 3;
+  tc.dims.push_back(d);
+  const TaskSpace space(tc);
+  TaskStats reward(3, {}), gae(3, {});
+  gae.add(0, 0.3), gae.add(1, 0.01), gae.add(2, 0.1);
+  reward.add(0, 1.0), reward.add(1, 1.0), reward.add(2, 1.0);
+  gae.end_stage(), reward.end_stage();
+  StrategyConfig s;
+  s.kind = StrategyKind::Plr;
+  s.floor = 0.0;
+  std::vector<double> c, want;
+  compute_distribution(s, space, reward, gae, 0.0, c);
+  rank_with_floor({0.3, 0.01, 0.1}, 1.0, 0.0, want);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c[i], want[i]);
+  s.plr.prioritization = "softmax";
+  compute_distribution(s, space, reward, gae, 0.0, c);
+  softmax_with_floor({0.3, 0.01, 0.1}, 1.0, 0.0, want);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c[i], want[i]);
+  s.plr.prioritization = "ranked";
+  try {
+    validate(s, space);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("curriculum.plr.prioritization = 'ranked'"), std::string::npos) << e.what();
+  }
+  s.plr.prioritization = "rank";
+  s.plr.beta = 0.0;
+  EXPECT_THROW(validate(s, space), std::invalid_argument);
 }

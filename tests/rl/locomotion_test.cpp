@@ -304,3 +304,60 @@ TEST(Locomotion, HeightScanObservation) {
 }
 
 }  // namespace
+
+// the full-weight episode reward is the episode at penalty_scale 1, whatever factor PPO's reward had
+TEST(Locomotion, FullWeightRewardDoesNotDependOnThePenaltyScale) {
+  rl::LocomotionConfig c = quiet_config();
+  c.episode_length_s = 0.2;  // 10 policy steps
+  Tasks src({task(0.5, 1.0), task(1.0, 1.5)});
+  auto run = [&](double k) {
+    rl::Locomotion env(c, world().model, world().terrain, 4, 5, src);
+    env.set_penalty_scale(k);
+    env.reset();
+    std::vector<float> a(12 * 4, 0.1f);
+    std::vector<rl::EpisodeRecord> out;
+    for (int s = 0; s < 25; ++s) {
+      env.step(a.data());
+      // at k = 1 PPO's float reward is the full-weight one rounded
+      if (k == 1.0)
+        for (int e = 0; e < 4; ++e) EXPECT_EQ(float(env.full_weight_rewards()[e]), env.rewards()[e]);
+      for (const rl::EpisodeRecord& r : env.finished()) out.push_back(r);
+    }
+    return out;
+  };
+  const std::vector<rl::EpisodeRecord> low = run(0.05), full = run(1.0);
+  ASSERT_EQ(low.size(), full.size());
+  ASSERT_GE(low.size(), 8u);
+  for (size_t i = 0; i < low.size(); ++i) {
+    EXPECT_EQ(low[i].full_weight_reward, full[i].full_weight_reward) << i;
+    EXPECT_NE(low[i].reward, full[i].reward) << i;           // PPO's reward moves with k
+    EXPECT_EQ(full[i].reward, full[i].full_weight_reward);  // at k = 1 they are one sum
+    EXPECT_FALSE(low[i].partial);
+  }
+}
+
+// randomize_episode_lengths marks the first episodes partial; the episodes after a reset are not
+TEST(Locomotion, RandomEpisodeStartsArePartial) {
+  rl::LocomotionConfig c = quiet_config();
+  c.episode_length_s = 0.2;  // 10 policy steps
+  Tasks src({task(0.0, 0.0)});
+  rl::Locomotion env(c, world().model, world().terrain, 6, 2, src);
+  env.reset();
+  env.randomize_episode_lengths();
+  std::vector<float> a(12 * 6, 0.0f);
+  int partial = 0, whole = 0;
+  for (int s = 0; s < 25; ++s) {
+    env.step(a.data());
+    for (const rl::EpisodeRecord& r : env.finished()) {
+      if (r.partial) {
+        ++partial;
+        EXPECT_EQ(s < 10, true) << "a partial episode after the first ones, env " << r.env;
+      } else {
+        ++whole;
+        EXPECT_EQ(r.length, 10);
+      }
+    }
+  }
+  EXPECT_EQ(partial, 6);
+  EXPECT_GE(whole, 6);
+}

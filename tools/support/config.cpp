@@ -125,6 +125,10 @@ void visit(V& v, curriculum::CurriculumConfig& c) {
     v.field("rate", c.sc.rate);
     v.field("center", c.sc.center);
   });
+  v.section("plr", [&] {
+    v.field("prioritization", c.plr.prioritization);
+    v.field("beta", c.plr.beta);
+  });
   v.field("seed", c.seed);
 }
 

@@ -12,7 +12,8 @@
 //   curriculum.csv  one row per task and stage:
 //     iteration,stage,task,probability,episodes,mean_reward,estimate,score,epte_sp_vx,epte_sp_wz,mean_alive_steps,success
 //     probability = c_j, the sampling distribution used during the stage; mean_reward = the plain mean
-//     episodic reward of the stage's episodes of the task; estimate = the curriculum's R_j at the
+//     full-weight episodic reward (penalty scale 1, what the curricula read) of the stage's episodes
+//     of the task; estimate = the curriculum's R_j at the
 //     close; score = the strategy's score that makes c_{j+1}; the episode fields are empty when the
 //     task had no episode in the stage; success = the task's success on the stage's means
 //     (> 900 alive steps and both EPTE-SP < 30%, curriculum/metrics.h), 0/1

@@ -139,11 +139,12 @@ IterationStats Trainer::iterate() {
     // the stage log's EPTE-SP trackers; a finished env starts its next episode
     for (int e = 0; e < cfg_.num_envs; ++e) {
       const rl::StepTrace& tr = env_->trace(e);
-      stage_log_->step(e, tr, env_->rewards()[e]);
+      stage_log_->step(e, tr, env_->full_weight_rewards()[e]);
       if (tr.done) stage_log_->start(e, env_->task(e));
     }
     for (const rl::EpisodeRecord& r : env_->finished()) {
-      pending_.emplace_back(t, r);  // fed to the curriculum once the rollout's GAE is known
+      // fed to the curriculum once the rollout's GAE is known; a partial first episode is not
+      if (!r.partial) pending_.emplace_back(t, r);
       rew_buffer_.push_back(r.reward);
       len_buffer_.push_back(r.length);
       if (rew_buffer_.size() > 100) rew_buffer_.pop_front(), len_buffer_.pop_front();
@@ -159,7 +160,8 @@ IterationStats Trainer::iterate() {
     const double g = episode_gae_[size_t(t) * cfg_.num_envs + r.env];
     if (!std::isfinite(g))
       throw std::logic_error(fmt::format("env {} finished an episode at step {} but the rollout has no done there", r.env, t));
-    cur_->add_episode(r.task, r.reward, g);
+    // the full-weight reward: the cost curriculum's factor k moves every task's reward without learning
+    cur_->add_episode(r.task, r.full_weight_reward, g);
   }
   pending_.clear();
   const auto t1 = clock::now();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include "tools/support/train_loop.h"
 
@@ -21,7 +22,8 @@ tools::TrainConfig tiny() {
                                    {"num_envs=4", "num_threads=1", "max_iterations=2", "save_interval=1",
                                     "env.episode_length_s=0.3", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2",
                                     "ppo.num_learning_epochs=2", "ppo.actor_hidden=[16,16]", "ppo.critic_hidden=[16,16]",
-                                    "curriculum.strategy=lp", "curriculum.stage_length=1"});
+                                    "curriculum.strategy=lp", "curriculum.stage_length=1",
+                                    "init_at_random_ep_len=false"});
 }
 
 TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
@@ -137,6 +139,7 @@ TEST(TrainLoop, PlrReceivesAbsGaeScores) {
   tools::TrainConfig cfg = tiny();
   cfg.curriculum.strategy = "plr";
   cfg.curriculum.floor = 0.0;
+  cfg.curriculum.plr.prioritization = "softmax";  // the paper's form, checked below
   tools::Trainer tr(cfg);
   // 0.3 s episodes are 15 steps: every env finishes one within 2 iterations of 8 steps
   for (int i = 0; i < 2; ++i) tr.iterate();
@@ -158,6 +161,62 @@ TEST(TrainLoop, PlrReceivesAbsGaeScores) {
   double z = 0.0, mx = *std::max_element(s.begin(), s.end());
   for (double x : s) z += std::exp(x - mx);
   for (int t = 0; t < cur.space().num_tasks(); ++t) EXPECT_NEAR(cur.distribution()[t], std::exp(s[t] - mx) / z, 1e-12) << t;
+}
+
+// the curricula read the full-weight reward: the cost curriculum's factor alone moves no estimate,
+// while PPO's reward (the same episodes at another factor) does
+TEST(TrainLoop, CurriculumSignalDoesNotMoveWithThePenaltyScale) {
+  // k_i = start^(rate^i): 0.05, 0.22, 0.47, 0.69 against 1 throughout
+  auto run = [](double start, double rate) {
+    tools::TrainConfig cfg = tiny();
+    cfg.env.penalty_scale_start = start;
+    cfg.env.penalty_scale_rate = rate;
+    cfg.ppo.schedule = rl::LrSchedule::Fixed;
+    tools::Trainer tr(cfg);
+    tr.ppo().set_learning_rate(0.0);  // the same policy, so the same episodes at either factor
+    double ppo_reward = 0.0;
+    for (int i = 0; i < 4; ++i) ppo_reward += tr.iterate().mean_reward;  // over PPO's episode rewards
+    const curriculum::TaskStats& r = tr.curriculum().rewards();
+    std::vector<double> est, prog;
+    for (int t = 0; t < r.num_tasks(); ++t) est.push_back(r.estimate(t)), prog.push_back(r.progress(t));
+    return std::tuple{est, prog, tr.curriculum().distribution(), ppo_reward};
+  };
+  const auto [a, pa, da, ra] = run(0.05, 0.5);
+  const auto [b, pb, db, rb] = run(1.0, 1.0);
+  EXPECT_NE(ra, rb);  // PPO's reward does move with the factor
+  ASSERT_EQ(a.size(), b.size());
+  int seen = 0;
+  for (size_t t = 0; t < a.size(); ++t) {
+    EXPECT_EQ(a[t], b[t]) << "task " << t;
+    seen += a[t] != 0.0;
+  }
+  EXPECT_GT(seen, 0);
+  EXPECT_EQ(pa, pb);  // learning progress R_j - R_{j-1}: bit for bit
+  EXPECT_EQ(da, db);  // and so LP-ACRL's distribution
+}
+
+// partial first episodes (init_at_random_ep_len) reach neither the curriculum nor the stage log
+TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
+  tools::TrainConfig cfg = tiny();
+  cfg.init_at_random_ep_len = true;
+  cfg.num_envs = 64;
+  cfg.env.episode_length_s = 2.0;  // 100 steps: no env finishes a full episode in 2 x 8 steps
+  cfg.env.base_contact_threshold = 1e9;  // no falls
+  tools::Trainer tr(cfg);
+  int64_t episodes = 0;
+  for (int i = 0; i < 2; ++i) episodes += tr.iterate().episodes;
+  EXPECT_GT(episodes, 0);  // the partial first episodes did end
+  long fed = 0;
+  for (int t = 0; t < tr.curriculum().space().num_tasks(); ++t) fed += tr.curriculum().rewards().total_count(t);
+  EXPECT_EQ(fed, 0);
+  // with 15-step episodes every env starts a full one within 15 steps and ends it within 30
+  tools::TrainConfig short_cfg = cfg;
+  short_cfg.env.episode_length_s = 0.3;
+  tools::Trainer s(short_cfg);
+  for (int i = 0; i < 4; ++i) s.iterate();
+  long fed_short = 0;
+  for (int t = 0; t < s.curriculum().space().num_tasks(); ++t) fed_short += s.curriculum().rewards().total_count(t);
+  EXPECT_GT(fed_short, 0);  // the full episodes after the partial ones are fed
 }
 
 // a PLR run resumed from a checkpoint equals the uninterrupted one, open episodes' |GAE| sums and
