@@ -154,6 +154,7 @@ def common_len(runs):
 def plot_rewards(out, exp, data, names):
     groups = groups_of(names)
     fig, axes = panel_grid(len(groups))
+    empty = 0
     for g, (title, tasks) in enumerate(groups):
         ax = axes.flat[g]
         drawn = 0
@@ -166,6 +167,7 @@ def plot_rewards(out, exp, data, names):
             band(ax, x, ys, m)
             drawn += 1
         if not drawn:
+            empty += 1
             ax.text(0.5, 0.5, "no finished episode of these tasks yet", ha="center", va="center",
                     transform=ax.transAxes, fontsize=8, color="0.4")
             ax.set_xticks([])
@@ -183,6 +185,8 @@ def plot_rewards(out, exp, data, names):
     path = os.path.join(out, "reward_per_task.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    if empty:
+        print("%s: %d of %d panels have no finished episode yet (the panels say so)" % (path, empty, len(groups)))
     return path
 
 
@@ -196,11 +200,18 @@ def plot_heatmaps(out, exp, data, names):
     for m, runs in data.items():
         n = common_len(runs)
         mats[m] = (np.nanmean(np.stack([r["prob"][:n] for r in runs]), axis=0), runs[0]["iterations"][:n])
-        vmax = max(vmax, float(np.nanmax(mats[m][0])))
+        if mats[m][0].size:
+            vmax = max(vmax, float(np.nanmax(mats[m][0])))
     im = None
     for k, m in enumerate(methods):
         ax = axes[k, 0]
         mat, x = mats[m]
+        if not mat.size:
+            ax.text(0.5, 0.5, "%s: no curriculum stage closed yet" % LABELS.get(m, m), ha="center", va="center",
+                    transform=ax.transAxes, fontsize=8, color="0.4")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            continue
         x0 = 0.0
         x1 = float(x[-1]) if len(x) else 1.0
         im = ax.imshow(mat.T, aspect="auto", origin="lower", interpolation="nearest", cmap="viridis", vmin=0.0, vmax=vmax,
@@ -211,7 +222,8 @@ def plot_heatmaps(out, exp, data, names):
             ax.set_yticks(range(len(names)))
             ax.set_yticklabels(["%d: %s" % (t, n) for t, n in enumerate(short_names(names))], fontsize=7)
     axes[-1, 0].set_xlabel("iteration")
-    fig.colorbar(im, ax=axes[:, 0].tolist(), label="sampling probability")
+    if im is not None:
+        fig.colorbar(im, ax=axes[:, 0].tolist(), label="sampling probability")
     fig.suptitle("%s: task-sampling distribution" % exp)
     path = os.path.join(out, "sampling_heatmap.png")
     fig.savefig(path, dpi=110)
@@ -307,6 +319,26 @@ def plot_success_set(out, exp, data, names, ref):
     return path
 
 
+def write_task_table(root, data, names):
+    """tasks.csv: per method and task, the eval's EPTE-SP of v_x and survival over seeds (mean, min, max)."""
+    rows = ["method,seeds,task,name,epte_sp_vx_mean,epte_sp_vx_min,epte_sp_vx_max,"
+            "survival_mean,survival_min,survival_max"]
+    for m, runs in data.items():
+        if not all(r["eval"] for r in runs):
+            continue
+        vx = eval_matrix(runs, "epte_sp_vx", len(names))
+        sv = eval_matrix(runs, "survival", len(names))
+        for t, name in enumerate(names):
+            if np.isnan(vx[:, t]).all():
+                continue
+            cells = [vx[:, t].mean(), vx[:, t].min(), vx[:, t].max(), sv[:, t].mean(), sv[:, t].min(), sv[:, t].max()]
+            rows.append("%s,%d,%d,\"%s\",%s" % (m, len(runs), t, name, ",".join("%.6g" % c for c in cells)))
+    path = os.path.join(root, "tasks.csv")
+    with open(path, "w") as f:
+        f.write("\n".join(rows) + "\n")
+    return path
+
+
 def main():
     if len(sys.argv) != 2:
         fail("usage: plot_experiment.py <experiment folder>")
@@ -328,6 +360,7 @@ def main():
     paths = [plot_rewards(out, title, data, names), plot_heatmaps(out, title, data, names),
              plot_epte(out, title, data, names), plot_success_rate(out, title, data),
              plot_success_set(out, title, data, names, exp.get("reference_method", "lp"))]
+    paths.append(write_task_table(root, data, names))
     for p in paths:
         if p:
             print("wrote " + p)

@@ -84,11 +84,36 @@ TEST(CmdExperiment, TinyGridEndToEnd) {
     EXPECT_EQ(std::string(magic + 1, 3), "PNG") << p;
     EXPECT_GT(fs::file_size(p), 5000u) << p;
   }
+  // the per-task table over seeds: a row per method and task
+  std::ifstream tasks(root / "tasks.csv");
+  std::string line;
+  std::getline(tasks, line);
+  EXPECT_EQ(line.rfind("method,seeds,task,name,epte_sp_vx_mean,", 0), 0u) << line;
+  int task_rows = 0;
+  while (std::getline(tasks, line)) {
+    ++task_rows;
+    EXPECT_TRUE(line.rfind("lp,2,", 0) == 0 || line.rfind("plr,2,", 0) == 0) << line;
+  }
+  EXPECT_EQ(task_rows, 16);
+  EXPECT_EQ(r.out.find("no finished episode yet"), std::string::npos) << r.out;
   // continuing the grid keeps the finished runs (no training), and adds nothing
   const Result again = run("experiment --task exp_a_flat --methods lp,plr --seeds 2 --no_plot --dir " + root.string() + kTiny);
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_NE(again.out.find("[4/4] plr seed 2: done before, kept"), std::string::npos) << again.out;
   EXPECT_EQ(again.out.find("training"), std::string::npos) << again.out;
+}
+
+// a run shorter than one curriculum stage has no per-task rewards: the reward panels say so
+TEST(CmdExperiment, FiguresWithoutDataSaySo) {
+  if (tools::find_plot_python().empty()) GTEST_SKIP() << "no python3 with matplotlib (apt-get install python3-matplotlib)";
+  const std::string logs = testing::TempDir() + "/herd_cmd_experiment_empty";
+  fs::remove_all(logs);
+  const Result r = run("experiment --task exp_a_flat --methods lp --seeds 1 --name g --logs " + logs +
+                       " --num_envs 8 --max_iterations 1 --eval_episodes 1 num_threads=1 ppo.num_steps_per_env=8"
+                       " ppo.num_mini_batches=2 ppo.num_learning_epochs=1 'ppo.actor_hidden=[16]' 'ppo.critic_hidden=[16]'"
+                       " curriculum.stage_length=2");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("reward_per_task.png: 8 of 8 panels have no finished episode yet"), std::string::npos) << r.out;
 }
 
 TEST(CmdExperiment, Errors) {
