@@ -5,8 +5,11 @@
 #   herd experiment --task exp_a_flat --methods lp,alp,plr,lrpc,sc,uniform --seeds 3
 # SC grows |v_x,max| along the vx dimension: 1 + 3 / (1 + exp(-0.002 (k - 1000))) (reaches 4 m/s only
 # near k = 3000, so within 300 iterations SC trains |v_x*| <= 1.59 m/s: the paper's schedule as given).
-# Every key not given here keeps its default (tools/support/config.h, rl/locomotion.h,
-# rl/ppo/config.h, curriculum/curriculum.h: beta 1, floor 0.1, stage_length 5, ema 0.5, carry).
+# Every key not given here keeps its default (the config schema in rl/runner/, rl/locomotion.h,
+# rl/ppo/config.h, curriculum/curriculum.h: beta 1, floor 0.1, stage_length 5, ema 0.5, carry); the
+# reward weights not given are rl/locomotion.h's (the paper's, with docs/recipe.md#joint-acceleration
+# and docs/recipe.md#action-rate). Each value that departs from the paper or a default points to its
+# section of docs/recipe.md.
 experiment_name: exp_a_flat
 seed: 1
 num_envs: 4096
@@ -18,19 +21,14 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: false
-  # the training recipe of rl/tasks/flat.yaml (measured there): SPEC §1's stiff gains 300 / 5 (and,
-  # in code defaults, legged_gym's once-per-policy-step air-time count)
-  kp: 300.0
-  kd: 5.0
-  # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
-  penalty_scale_start: 0.005
-  penalty_scale_rate: 0.99
-  # the reward weights are rl/locomotion.h's defaults (RewardWeights: SPEC §4, each term times the
-  # policy dt 0.02), plus flat.yaml's legged_gym flat orientation term and IsaacLab foot clearance
+  kp: 300.0  # docs/recipe.md#stiff-gains
+  kd: 5.0  # docs/recipe.md#stiff-gains
+  penalty_scale_start: 0.005  # docs/recipe.md#cost-curriculum
+  penalty_scale_rate: 0.99  # docs/recipe.md#cost-curriculum
   rewards:
-    flat_orientation_l2: 5.0
-    feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
-    foot_clearance: 1.5  # flat.yaml's measurement (without it the feet shuffle and stub)
+    flat_orientation_l2: 5.0  # docs/recipe.md#flat-orientation
+    feet_air_time: 4.0  # docs/recipe.md#air-time-weight
+    foot_clearance: 1.5  # docs/recipe.md#foot-clearance
 
 tasks:
   vx: {lo: 0.0, hi: 4.0, cells: 8}
@@ -44,6 +42,6 @@ curriculum:
 ppo:
   actor_hidden: [128, 128, 128]
   critic_hidden: [128, 128, 128]
-  empirical_normalization: true
-  num_threads: 2
-  init_noise_std: 0.5  # flat.yaml's measurement
+  empirical_normalization: true  # docs/recipe.md#observation-normalization
+  num_threads: 2  # docs/recipe.md#learning-threads
+  init_noise_std: 0.5  # docs/recipe.md#initial-std

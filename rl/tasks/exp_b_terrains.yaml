@@ -6,6 +6,7 @@
 #   herd experiment --task exp_b_terrains --methods lp,alp,plr,lrpc,uniform --seeds 3
 # SC is not meaningful here: its range |v_x,max| >= 1 already covers the whole |v_x*| range [0, 1],
 # so curriculum.method=sc samples exactly like uniform.
+# Each value that departs from the paper or a default points to its section of docs/recipe.md.
 experiment_name: exp_b_terrains
 seed: 1
 num_envs: 4096
@@ -17,15 +18,12 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: true
-  # the training recipe of rl/tasks/flat.yaml (measured there): SPEC §1's stiff gains 300 / 5 (and,
-  # in code defaults, legged_gym's once-per-policy-step air-time count)
-  kp: 300.0
-  kd: 5.0
-  # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
-  penalty_scale_start: 0.005
-  penalty_scale_rate: 0.99
+  kp: 300.0  # docs/recipe.md#stiff-gains
+  kd: 5.0  # docs/recipe.md#stiff-gains
+  penalty_scale_start: 0.005  # docs/recipe.md#cost-curriculum
+  penalty_scale_rate: 0.99  # docs/recipe.md#cost-curriculum
   rewards:
-    feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
+    feet_air_time: 4.0  # docs/recipe.md#air-time-weight
 
 tasks:
   vx: {lo: 0.0, hi: 1.0, cells: 1}
@@ -40,6 +38,6 @@ curriculum:
 ppo:
   actor_hidden: [512, 256, 128]
   critic_hidden: [512, 256, 128]
-  empirical_normalization: true
-  num_threads: 2
-  init_noise_std: 0.5  # flat.yaml's measurement
+  empirical_normalization: true  # docs/recipe.md#observation-normalization
+  num_threads: 2  # docs/recipe.md#learning-threads
+  init_noise_std: 0.5  # docs/recipe.md#initial-std

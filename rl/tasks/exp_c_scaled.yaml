@@ -4,6 +4,7 @@
 # (the paper reports 1500 and 3000). Task id = (((vx * 1 + vy) * 6 + wz) * 5 + terrain) * 4 + level.
 # Success of a task (herd eval, stages.csv): > 900 alive steps and EPTE-SP of v_x and w_z < 30%.
 #   herd experiment --task exp_c_scaled --methods lp,alp,plr,lrpc,sc,uniform --seeds 1
+# Each value that departs from the paper or a default points to its section of docs/recipe.md.
 experiment_name: exp_c_scaled
 seed: 1
 num_envs: 4096
@@ -15,15 +16,12 @@ env:
   decimation: 4
   action_scale: 0.5
   height_scan: true
-  # the training recipe of rl/tasks/flat.yaml (measured there): SPEC §1's stiff gains 300 / 5 (and,
-  # in code defaults, legged_gym's once-per-policy-step air-time count)
-  kp: 300.0
-  kd: 5.0
-  # flat.yaml's cost curriculum (Hwangbo et al. 2019; measured there): costs times 0.005^(0.99^i)
-  penalty_scale_start: 0.005
-  penalty_scale_rate: 0.99
+  kp: 300.0  # docs/recipe.md#stiff-gains
+  kd: 5.0  # docs/recipe.md#stiff-gains
+  penalty_scale_start: 0.005  # docs/recipe.md#cost-curriculum
+  penalty_scale_rate: 0.99  # docs/recipe.md#cost-curriculum
   rewards:
-    feet_air_time: 4.0  # flat.yaml's measurement (the paper's 2 stubbed its feet at high friction)
+    feet_air_time: 4.0  # docs/recipe.md#air-time-weight
 
 tasks:
   vx: {lo: 0.0, hi: 2.5, cells: 5}
@@ -38,6 +36,6 @@ curriculum:
 ppo:
   actor_hidden: [512, 256, 128]
   critic_hidden: [512, 256, 128]
-  empirical_normalization: true
-  num_threads: 2
-  init_noise_std: 0.5  # flat.yaml's measurement
+  empirical_normalization: true  # docs/recipe.md#observation-normalization
+  num_threads: 2  # docs/recipe.md#learning-threads
+  init_noise_std: 0.5  # docs/recipe.md#initial-std
