@@ -1,11 +1,11 @@
 #include "curriculum/curriculum.h"
-#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <stdexcept>
+
+#include "base/format.h"
 
 namespace curriculum {
 
@@ -185,8 +185,8 @@ void Curriculum::add_episode(int task, double episodic_reward) {
 
 void Curriculum::add_episode(int task, double episodic_reward, double mean_abs_gae) {
   if (!std::isfinite(mean_abs_gae) || mean_abs_gae < 0.0)
-    throw std::invalid_argument("curriculum: mean |GAE| = " + num(mean_abs_gae) + " for task " + std::to_string(task) +
-                                " (needs a finite value >= 0)");
+    throw std::invalid_argument("curriculum: mean |GAE| = " + base::num(mean_abs_gae) + " for task " +
+                                std::to_string(task) + " (needs a finite value >= 0)");
   reward_.add(task, episodic_reward);
   gae_.add(task, mean_abs_gae);
 }
@@ -308,10 +308,11 @@ void Curriculum::load_state(const std::vector<std::uint8_t>& blob) {
   if (dist.size() != n) rd.fail("distribution has " + std::to_string(dist.size()) + " entries, expected " + std::to_string(n));
   double sum = 0.0;
   for (std::size_t i = 0; i < dist.size(); ++i) {
-    if (!std::isfinite(dist[i]) || dist[i] < 0.0) rd.fail("distribution entry " + std::to_string(i) + " = " + num(dist[i]));
+    if (!std::isfinite(dist[i]) || dist[i] < 0.0)
+      rd.fail("distribution entry " + std::to_string(i) + " = " + base::num(dist[i]));
     sum += dist[i];
   }
-  if (std::abs(sum - 1.0) > 1e-9) rd.fail("distribution sums to " + num(sum) + ", not 1");
+  if (std::abs(sum - 1.0) > 1e-9) rd.fail("distribution sums to " + base::num(sum) + ", not 1");
   TaskStats reward = reward_;
   TaskStats gae = gae_;
   try {

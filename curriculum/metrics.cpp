@@ -1,25 +1,26 @@
 #include "curriculum/metrics.h"
-#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "base/format.h"
 
 namespace curriculum {
 
 double percentage_error(double cmd, double actual, double d_min) {
   if (!std::isfinite(cmd) || !std::isfinite(actual))
-    throw std::invalid_argument("EPTE-SP: non-finite step (cmd " + num(cmd) + ", actual " + num(actual) + ")");
-  if (!(d_min > 0.0)) throw std::invalid_argument("EPTE-SP: d_min = " + num(d_min) + ", needs > 0");
+    throw std::invalid_argument("EPTE-SP: non-finite step (cmd " + base::num(cmd) + ", actual " +
+                                base::num(actual) + ")");
+  if (!(d_min > 0.0)) throw std::invalid_argument("EPTE-SP: d_min = " + base::num(d_min) + ", needs > 0");
   // e_t = min(1, |cmd - actual| / max(|cmd|, d_min))
   return std::min(1.0, std::abs(cmd - actual) / std::max(std::abs(cmd), d_min));
 }
 
 EpteAccumulator::EpteAccumulator(EpteConfig config) : config_(config) {
   if (!(config_.d_min > 0.0 && std::isfinite(config_.d_min)))
-    throw std::invalid_argument("metrics.d_min = " + num(config_.d_min) + ": needs a finite value > 0");
+    throw std::invalid_argument("metrics.d_min = " + base::num(config_.d_min) + ": needs a finite value > 0");
 }
 
 void EpteAccumulator::reset() {
@@ -68,7 +69,8 @@ void EpisodeTracker::reset(int task) {
 }
 
 void EpisodeTracker::add_step(double cmd_vx, double vx, double cmd_wz, double wz, double reward) {
-  if (!std::isfinite(reward)) throw std::invalid_argument("episode tracker: non-finite step reward " + num(reward));
+  if (!std::isfinite(reward))
+    throw std::invalid_argument("episode tracker: non-finite step reward " + base::num(reward));
   vx_.add_step(cmd_vx, vx);
   wz_.add_step(cmd_wz, wz);
   reward_ += reward;
@@ -105,8 +107,8 @@ void MetricsAggregator::add(const EpisodeResult& r) {
   if (r.task < 0 || r.task >= num_tasks())
     throw std::invalid_argument("metrics: task " + std::to_string(r.task) + " outside [0, " + std::to_string(num_tasks()) + ")");
   if (!(r.epte_vx >= 0.0 && r.epte_vx <= 1.0) || !(r.epte_wz >= 0.0 && r.epte_wz <= 1.0))
-    throw std::invalid_argument("metrics: EPTE-SP (" + num(r.epte_vx) + ", " + num(r.epte_wz) + ") of task " +
-                                std::to_string(r.task) + " outside [0, 1]");
+    throw std::invalid_argument("metrics: EPTE-SP (" + base::num(r.epte_vx) + ", " + base::num(r.epte_wz) +
+                                ") of task " + std::to_string(r.task) + " outside [0, 1]");
   if (r.length < 1 || r.alive_steps < 0 || r.alive_steps > r.length)
     throw std::invalid_argument("metrics: alive steps " + std::to_string(r.alive_steps) + " / length " +
                                 std::to_string(r.length) + " of task " + std::to_string(r.task));

@@ -5,15 +5,11 @@
 #include <numeric>
 #include <vector>
 
+#include "base/format.h"
+
 namespace curriculum {
 
 namespace {
-std::string g9(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
-
 std::string prefix(const Curriculum& cur) { return std::to_string(cur.iteration()) + "," + std::to_string(cur.stage()); }
 }  // namespace
 
@@ -27,7 +23,7 @@ std::string distribution_csv_row(const Curriculum& cur) {
   std::string s = prefix(cur);
   for (double p : cur.distribution()) {
     s += ',';
-    s += g9(p);
+    s += base::num_float(p);
   }
   return s;
 }
@@ -37,7 +33,7 @@ std::string reward_csv_row(const Curriculum& cur) {
   const TaskStats& r = cur.rewards();
   for (int t = 0; t < r.num_tasks(); ++t) {
     s += ',';
-    if (r.has_estimate(t)) s += g9(r.estimate(t));
+    if (r.has_estimate(t)) s += base::num_float(r.estimate(t));
   }
   return s;
 }

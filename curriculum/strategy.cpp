@@ -1,10 +1,10 @@
 #include "curriculum/strategy.h"
-#include "curriculum/format.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "base/format.h"
 
 namespace curriculum {
 
@@ -35,13 +35,13 @@ double sc_max(const ScConfig& sc, double k) { return sc.base + sc.gain / (1.0 + 
 
 void validate(const StrategyConfig& c, const TaskSpace& space) {
   if (!(std::isfinite(c.beta) && c.beta > 0.0))
-    throw std::invalid_argument("curriculum.beta = " + num(c.beta) + ": needs a finite beta > 0");
+    throw std::invalid_argument("curriculum.beta = " + base::num(c.beta) + ": needs a finite beta > 0");
   if (!(c.floor >= 0.0 && c.floor < 1.0))
-    throw std::invalid_argument("curriculum.floor = " + num(c.floor) + ": needs 0 <= floor < 1");
+    throw std::invalid_argument("curriculum.floor = " + base::num(c.floor) + ": needs 0 <= floor < 1");
   if (c.plr.prioritization != "rank" && c.plr.prioritization != "softmax")
     throw std::invalid_argument("curriculum.plr.prioritization = '" + c.plr.prioritization + "': expected rank or softmax");
   if (!(std::isfinite(c.plr.beta) && c.plr.beta > 0.0))
-    throw std::invalid_argument("curriculum.plr.beta = " + num(c.plr.beta) + ": needs a finite beta > 0");
+    throw std::invalid_argument("curriculum.plr.beta = " + base::num(c.plr.beta) + ": needs a finite beta > 0");
   if (c.kind != StrategyKind::Sc) return;
   const ScConfig& sc = c.sc;
   if (!space.has_dim(sc.dim))
@@ -50,12 +50,14 @@ void validate(const StrategyConfig& c, const TaskSpace& space) {
   if (d.kind != DimKind::Continuous)
     throw std::invalid_argument("curriculum.sc.dim = '" + sc.dim + "': SC needs a continuous dimension");
   for (const auto& [key, v] : {std::pair{"base", sc.base}, {"gain", sc.gain}, {"rate", sc.rate}, {"center", sc.center}})
-    if (!std::isfinite(v)) throw std::invalid_argument(std::string("curriculum.sc.") + key + " = " + num(v) + " is not finite");
+    if (!std::isfinite(v))
+      throw std::invalid_argument(std::string("curriculum.sc.") + key + " = " + base::num(v) + " is not finite");
   if (sc.gain < 0.0 || sc.rate < 0.0)
-    throw std::invalid_argument("curriculum.sc: gain = " + num(sc.gain) + ", rate = " + num(sc.rate) + ": need >= 0");
+    throw std::invalid_argument("curriculum.sc: gain = " + base::num(sc.gain) + ", rate = " + base::num(sc.rate) +
+                                ": need >= 0");
   if (!(d.lo < sc.base))
-    throw std::invalid_argument("curriculum.sc.base = " + num(sc.base) + ": must exceed the lower end " + num(d.lo) +
-                                " of dimension '" + sc.dim + "'");
+    throw std::invalid_argument("curriculum.sc.base = " + base::num(sc.base) + ": must exceed the lower end " +
+                                base::num(d.lo) + " of dimension '" + sc.dim + "'");
 }
 
 void strategy_scores(StrategyKind kind, const TaskStats& reward, const TaskStats& gae, std::vector<double>& score,

@@ -1,10 +1,11 @@
 #include "curriculum/task_space.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <set>
 #include <stdexcept>
+
+#include "base/format.h"
 
 namespace curriculum {
 
@@ -14,17 +15,9 @@ std::string dim_label(const DimensionConfig& d, std::size_t index) {
   return "task space dimension " + std::to_string(index) + " ('" + d.name + "')";
 }
 
-std::string fmt_double(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
 // 1.0 -> "1.0", 0.25 -> "0.25": short, but always with a decimal point
 std::string fmt_bound(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  std::string s = buf;
+  std::string s = base::num(x);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
 }
@@ -62,10 +55,10 @@ TaskSpace::TaskSpace(TaskSpaceConfig config) : config_(std::move(config)) {
       }
       n = static_cast<int>(d.options.size());
     } else {
-      if (!std::isfinite(d.lo)) throw std::invalid_argument(where + ": lo = " + fmt_double(d.lo) + " is not finite");
-      if (!std::isfinite(d.hi)) throw std::invalid_argument(where + ": hi = " + fmt_double(d.hi) + " is not finite");
+      if (!std::isfinite(d.lo)) throw std::invalid_argument(where + ": lo = " + base::num(d.lo) + " is not finite");
+      if (!std::isfinite(d.hi)) throw std::invalid_argument(where + ": hi = " + base::num(d.hi) + " is not finite");
       if (!(d.lo < d.hi))
-        throw std::invalid_argument(where + ": range [" + fmt_double(d.lo) + ", " + fmt_double(d.hi) + "] needs lo < hi");
+        throw std::invalid_argument(where + ": range [" + base::num(d.lo) + ", " + base::num(d.hi) + "] needs lo < hi");
       if (d.cells < 1) throw std::invalid_argument(where + ": cells = " + std::to_string(d.cells) + ", needs >= 1");
       if (!d.options.empty()) throw std::invalid_argument(where + ": continuous dimension with options");
       n = d.cells;

@@ -1,9 +1,9 @@
 #include "curriculum/task_stats.h"
-#include "curriculum/format.h"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
+
+#include "base/format.h"
 
 namespace curriculum {
 
@@ -33,7 +33,7 @@ const char* unsampled_name(UnsampledPolicy policy) { return policy == UnsampledP
 
 void validate(const EstimatorConfig& c, const std::string& prefix) {
   if (!(c.ema_alpha > 0.0 && c.ema_alpha <= 1.0))
-    throw std::invalid_argument(prefix + ".ema_alpha = " + num(c.ema_alpha) + ": needs 0 < alpha <= 1");
+    throw std::invalid_argument(prefix + ".ema_alpha = " + base::num(c.ema_alpha) + ": needs 0 < alpha <= 1");
   if (c.window < 1 || c.window > (1 << 20))
     throw std::invalid_argument(prefix + ".window = " + std::to_string(c.window) + ": needs 1 <= window <= 2^20");
 }
@@ -62,7 +62,8 @@ void TaskStats::add(int task, double value) {
     throw std::invalid_argument("episode for task " + std::to_string(task) + ", outside [0, " +
                                 std::to_string(num_tasks_) + ")");
   if (!std::isfinite(value))
-    throw std::invalid_argument("episode value " + num(value) + " for task " + std::to_string(task) + " is not finite");
+    throw std::invalid_argument("episode value " + base::num(value) + " for task " + std::to_string(task) +
+                                " is not finite");
   open_sum_[task] += value;
   open_count_[task] += 1;
   total_count_[task] += 1;

@@ -2,26 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
+#include "base/format.h"
+
 namespace robot {
 namespace {
-
-// %.17g: a double survives the text round trip bit for bit
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
 
 std::string nums(const double* x, int n) {
   std::string s;
   for (int i = 0; i < n; ++i) {
     if (i) s += ' ';
-    s += num(x[i]);
+    s += base::num_double(x[i]);
   }
   return s;
 }
@@ -153,7 +147,7 @@ void check_body(const sim::Model& m, int i) {
   if (!finite(m.body_pos[i].data(), 3)) fail(w, "pos is not finite");
   check_rotation(m.body_rot[i], w);
   double mass = m.body_mass[i];
-  if (!std::isfinite(mass) || mass <= 0.0) fail(w, "mass " + num(mass) + " must be positive");
+  if (!std::isfinite(mass) || mass <= 0.0) fail(w, "mass " + base::num_double(mass) + " must be positive");
   if (!finite(m.body_com[i].data(), 3)) fail(w, "com is not finite");
   const sim::Mat3d& I = m.body_inertia[i];
   if (!finite(I.data(), 9)) fail(w, "inertia is not finite");
@@ -177,7 +171,8 @@ void check_joint(const sim::Model& m, int j) {
     fail(w, "axis " + vec(a) + " is not a unit vector");
   if (m.jnt_limited[j] &&
       !(std::isfinite(m.jnt_lower[j]) && std::isfinite(m.jnt_upper[j]) && m.jnt_lower[j] < m.jnt_upper[j]))
-    fail(w, "range [" + num(m.jnt_lower[j]) + ", " + num(m.jnt_upper[j]) + "] is not a finite interval");
+    fail(w, "range [" + base::num_double(m.jnt_lower[j]) + ", " + base::num_double(m.jnt_upper[j]) +
+            "] is not a finite interval");
 }
 
 void check_geom(const sim::Model& m, int g) {
@@ -211,7 +206,7 @@ void check_preorder(const sim::Model& m, const std::vector<std::vector<int>>& ch
 
 void check_options(const MjcfOptions& o) {
   if (!std::isfinite(o.timestep) || o.timestep <= 0.0)
-    fail("option timestep", num(o.timestep) + " must be a positive number");
+    fail("option timestep", base::num_double(o.timestep) + " must be a positive number");
   if (o.integrator != MjcfIntegrator::Euler && o.integrator != MjcfIntegrator::RK4)
     fail("option integrator", "unknown value " + std::to_string(static_cast<int>(o.integrator)));
   if (!o.heightfield_enabled) return;
@@ -220,7 +215,7 @@ void check_options(const MjcfOptions& o) {
     fail("option heightfield", "needs at least 2 x 2 samples, got " + std::to_string(h.nrow) + " x " +
                                    std::to_string(h.ncol));
   if (!std::isfinite(h.spacing) || h.spacing <= 0.0)
-    fail("option heightfield.spacing", num(h.spacing) + " must be positive");
+    fail("option heightfield.spacing", base::num_double(h.spacing) + " must be positive");
   if (!std::isfinite(h.center_x) || !std::isfinite(h.center_y))
     fail("option heightfield.center", "is not finite");
   if (h.height.size() != static_cast<size_t>(h.nrow) * h.ncol)
@@ -250,7 +245,7 @@ void write_body(const sim::Model& m, const MjcfOptions& o, const std::vector<std
   sim::Mat3d axes;
   sim::Vec3d principal = principal_inertia(m.body_inertia[i], axes);
   out += ind + "  <inertial pos=\"" + vec(m.body_com[i]) + "\" quat=\"" + quat_attr(axes) + "\" mass=\"" +
-         num(m.body_mass[i]) + "\" diaginertia=\"" + vec(principal) + "\"/>\n";
+         base::num_double(m.body_mass[i]) + "\" diaginertia=\"" + vec(principal) + "\"/>\n";
   if (i == 0) {
     out += ind + "  <freejoint name=\"" + esc(m.body_name[0]) + "_free\"/>\n";
   } else {
@@ -259,7 +254,8 @@ void write_body(const sim::Model& m, const MjcfOptions& o, const std::vector<std
     out += ind + "  <joint name=\"" + esc(m.jnt_name[j]) + "\" type=\"" + type + "\" axis=\"" +
            vec(m.jnt_axis[j]) + "\"";
     if (m.jnt_limited[j])
-      out += " limited=\"true\" range=\"" + num(m.jnt_lower[j]) + " " + num(m.jnt_upper[j]) + "\"";
+      out += " limited=\"true\" range=\"" + base::num_double(m.jnt_lower[j]) + " " +
+             base::num_double(m.jnt_upper[j]) + "\"";
     else
       out += " limited=\"false\"";
     out += "/>\n";
@@ -332,8 +328,8 @@ std::string to_mjcf(const sim::Model& m, const MjcfOptions& o) {
   out += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" "
          "balanceinertia=\"false\" boundmass=\"0\" boundinertia=\"0\" settotalmass=\"-1\" "
          "fusestatic=\"false\"/>\n";
-  out += "  <option timestep=\"" + num(o.timestep) + "\" gravity=\"" + vec(m.gravity) + "\" integrator=\"" +
-         mjcf_integrator_name(o.integrator) + "\">\n";
+  out += "  <option timestep=\"" + base::num_double(o.timestep) + "\" gravity=\"" + vec(m.gravity) +
+         "\" integrator=\"" + mjcf_integrator_name(o.integrator) + "\">\n";
   out += std::string("    <flag contact=\"") + (o.contacts ? "enable" : "disable") + "\" limit=\"" +
          (o.joint_limits ? "enable" : "disable") + "\"/>\n  </option>\n";
   // joints carry no armature, damping, stiffness or friction loss (the defaults, stated anyway)

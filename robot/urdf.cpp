@@ -13,6 +13,7 @@
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
+#include "base/format.h"
 #include "robot/xml_scan.h"
 
 namespace robot {
@@ -21,12 +22,6 @@ namespace {
 using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 // what the scan knows about the file: joints in file order, links with their element lines
 struct Scan {
@@ -242,15 +237,18 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
     Vector3d a(j->axis.x, j->axis.y, j->axis.z);
     if (!a.allFinite()) throw UrdfError(at + ": <axis> is not finite");
     if (a.norm() < 1e-12)
-      throw UrdfError(at + ": zero joint axis xyz=\"" + num(a.x()) + " " + num(a.y()) + " " + num(a.z()) + "\"");
+      throw UrdfError(at + ": zero joint axis xyz=\"" + base::num_double(a.x()) + " " + base::num_double(a.y()) + " " +
+                      base::num_double(a.z()) + "\"");
     if (j->limits) {
       const auto& l = *j->limits;
       for (double v : {l.lower, l.upper, l.effort, l.velocity})
         if (!std::isfinite(v)) throw UrdfError(at + ": <limit> is not finite");
       if (j->type != urdf::Joint::CONTINUOUS && l.lower > l.upper)
-        throw UrdfError(at + ": <limit> lower=" + num(l.lower) + " is above upper=" + num(l.upper));
+        throw UrdfError(at + ": <limit> lower=" + base::num_double(l.lower) +
+                        " is above upper=" + base::num_double(l.upper));
       if (l.effort < 0 || l.velocity < 0)
-        throw UrdfError(at + ": <limit> effort=" + num(l.effort) + " velocity=" + num(l.velocity) + " must not be negative");
+        throw UrdfError(at + ": <limit> effort=" + base::num_double(l.effort) +
+                        " velocity=" + base::num_double(l.velocity) + " must not be negative");
     }
     if (j->dynamics && !(std::isfinite(j->dynamics->damping) && std::isfinite(j->dynamics->friction)))
       throw UrdfError(at + ": <dynamics> is not finite");
@@ -265,13 +263,14 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
       check_finite_pose(in.origin, at);
       for (double v : {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
         if (!std::isfinite(v)) throw UrdfError(at + " is not finite");
-      if (in.mass < 0) throw UrdfError(at + ": negative mass " + num(in.mass));
+      if (in.mass < 0) throw UrdfError(at + ": negative mass " + base::num_double(in.mass));
       Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
       double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().cwiseAbs().maxCoeff();
       if (lo < -1e-12 * std::max(hi, 1.0))
-        throw UrdfError(at + ": inertia is not positive semi-definite (smallest eigenvalue " + num(lo) + ")");
+        throw UrdfError(at + ": inertia is not positive semi-definite (smallest eigenvalue " +
+                        base::num_double(lo) + ")");
       total += in.mass;
     }
     const auto& lines = scan.links[name].collision_lines;
@@ -282,7 +281,8 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
       check_finite_pose(col.origin, at);
       if (!col.geometry) throw UrdfError(at + ": no geometry");
       auto positive = [&](double v, const char* what) {
-        if (!(std::isfinite(v) && v > 0)) throw UrdfError(at + ": " + what + "=" + num(v) + " must be positive");
+        if (!(std::isfinite(v) && v > 0))
+          throw UrdfError(at + ": " + what + "=" + base::num_double(v) + " must be positive");
       };
       switch (col.geometry->type) {
         case urdf::Geometry::SPHERE:
@@ -306,7 +306,7 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
       }
     }
   }
-  if (!(total > 0)) throw UrdfError(src + ": total mass " + num(total) + " kg is not positive");
+  if (!(total > 0)) throw UrdfError(src + ": total mass " + base::num_double(total) + " kg is not positive");
 
   // children in file order
   std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children;
@@ -367,7 +367,7 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
   m.body_com.resize(m.nbody);
   for (int b = 0; b < m.nbody; ++b) {
     if (!(m.body_mass[b] > 0))
-      throw UrdfError(link_at(m.body_name[b]) + ": moving body with lumped mass " + num(m.body_mass[b]) +
+      throw UrdfError(link_at(m.body_name[b]) + ": moving body with lumped mass " + base::num_double(m.body_mass[b]) +
                       " kg (its inertia is not positive definite)");
     m.body_com[b] = vec3(first[b] / m.body_mass[b]);
   }
@@ -390,10 +390,12 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
     Vector3d ev = es.eigenvalues();  // ascending
     if (!(ev[0] > 1e-12 * std::max(ev[2], 1e-300)))
       throw UrdfError(link_at(m.body_name[b]) + ": lumped inertia of the moving body is not positive definite "
-                      "(principal moments " + num(ev[0]) + ", " + num(ev[1]) + ", " + num(ev[2]) + ")");
+                      "(principal moments " + base::num_double(ev[0]) + ", " + base::num_double(ev[1]) + ", " +
+                      base::num_double(ev[2]) + ")");
     if (ev[0] + ev[1] < ev[2] * (1 - 1e-9))
-      throw UrdfError(link_at(m.body_name[b]) + ": lumped principal moments " + num(ev[0]) + ", " + num(ev[1]) +
-                      ", " + num(ev[2]) + " violate the triangle inequality A + B >= C");
+      throw UrdfError(link_at(m.body_name[b]) + ": lumped principal moments " + base::num_double(ev[0]) + ", " +
+                      base::num_double(ev[1]) + ", " + base::num_double(ev[2]) +
+                      " violate the triangle inequality A + B >= C");
     m.body_inertia[b] = mat3(I);
   }
 

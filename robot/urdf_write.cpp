@@ -1,18 +1,12 @@
 // sim::Model -> URDF text: one link per moving body, numbers with 17 significant digits.
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
+#include "base/format.h"
 #include "robot/urdf.h"
 
 namespace robot {
 namespace {
-
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 // names go into attribute values
 std::string esc(const std::string& s) {
@@ -27,7 +21,9 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-std::string vec(const sim::Vec3d& v) { return num(v[0]) + " " + num(v[1]) + " " + num(v[2]); }
+std::string vec(const sim::Vec3d& v) {
+  return base::num_double(v[0]) + " " + base::num_double(v[1]) + " " + base::num_double(v[2]);
+}
 
 // roll-pitch-yaw of R = Rz(yaw) Ry(pitch) Rx(roll) (URDF's convention); roll is read from
 // Ry(pitch)^T Rz(yaw)^T R, so it stays accurate near pitch = +-pi/2 where yaw and roll couple
@@ -80,18 +76,22 @@ std::string write_urdf(const sim::Model& m, const std::string& header) {
         << "    " << origin(m.body_pos[b], m.body_rot[b]) << "\n"
         << "    <axis xyz=\"" << vec(m.jnt_axis[j]) << "\"/>\n"
         << "    <limit";
-      if (m.jnt_limited[j]) o << " lower=\"" << num(m.jnt_lower[j]) << "\" upper=\"" << num(m.jnt_upper[j]) << "\"";
-      o << " effort=\"" << num(m.jnt_effort[j]) << "\" velocity=\"" << num(m.jnt_velocity[j]) << "\"/>\n"
-        << "    <dynamics damping=\"" << num(m.jnt_damping[j]) << "\"/>\n"
+      if (m.jnt_limited[j])
+        o << " lower=\"" << base::num_double(m.jnt_lower[j]) << "\" upper=\"" << base::num_double(m.jnt_upper[j])
+          << "\"";
+      o << " effort=\"" << base::num_double(m.jnt_effort[j]) << "\" velocity=\"" << base::num_double(m.jnt_velocity[j])
+        << "\"/>\n"
+        << "    <dynamics damping=\"" << base::num_double(m.jnt_damping[j]) << "\"/>\n"
         << "  </joint>\n";
     }
     const auto& I = m.body_inertia[b];
     o << "  <link name=\"" << esc(m.body_name[b]) << "\">\n"
       << "    <inertial>\n"
       << "      <origin xyz=\"" << vec(m.body_com[b]) << "\" rpy=\"0 0 0\"/>\n"
-      << "      <mass value=\"" << num(m.body_mass[b]) << "\"/>\n"
-      << "      <inertia ixx=\"" << num(I[0]) << "\" ixy=\"" << num(I[1]) << "\" ixz=\"" << num(I[2]) << "\" iyy=\""
-      << num(I[4]) << "\" iyz=\"" << num(I[5]) << "\" izz=\"" << num(I[8]) << "\"/>\n"
+      << "      <mass value=\"" << base::num_double(m.body_mass[b]) << "\"/>\n"
+      << "      <inertia ixx=\"" << base::num_double(I[0]) << "\" ixy=\"" << base::num_double(I[1]) << "\" ixz=\""
+      << base::num_double(I[2]) << "\" iyy=\"" << base::num_double(I[4]) << "\" iyz=\"" << base::num_double(I[5])
+      << "\" izz=\"" << base::num_double(I[8]) << "\"/>\n"
       << "    </inertial>\n";
     for (int g = 0; g < m.ngeom; ++g) {
       if (m.geom_body[g] != b) continue;
@@ -100,12 +100,14 @@ std::string write_urdf(const sim::Model& m, const std::string& header) {
         << "      " << origin(m.geom_pos[g], m.geom_rot[g]) << "\n"
         << "      <geometry>\n";
       switch (m.geom_type[g]) {
-        case sim::GeomType::Sphere: o << "        <sphere radius=\"" << num(s[0]) << "\"/>\n"; break;
+        case sim::GeomType::Sphere: o << "        <sphere radius=\"" << base::num_double(s[0]) << "\"/>\n"; break;
         case sim::GeomType::Box:
-          o << "        <box size=\"" << num(2 * s[0]) << " " << num(2 * s[1]) << " " << num(2 * s[2]) << "\"/>\n";
+          o << "        <box size=\"" << base::num_double(2 * s[0]) << " " << base::num_double(2 * s[1]) << " "
+            << base::num_double(2 * s[2]) << "\"/>\n";
           break;
         case sim::GeomType::Cylinder:
-          o << "        <cylinder radius=\"" << num(s[0]) << "\" length=\"" << num(2 * s[1]) << "\"/>\n";
+          o << "        <cylinder radius=\"" << base::num_double(s[0]) << "\" length=\"" << base::num_double(2 * s[1])
+            << "\"/>\n";
           break;
       }
       o << "      </geometry>\n"

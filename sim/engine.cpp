@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "base/format.h"
 #include "sim/aosoa.h"
 #include "sim/collision_lane.h"
 #include "sim/contact_solver.h"
@@ -25,12 +26,6 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("engine config: " + what);
 }
 
-std::string num(double x) {
-  char b[64];
-  std::snprintf(b, sizeof(b), "%.9g", x);
-  return b;
-}
-
 template <class T>
 std::size_t heap_bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
@@ -43,11 +38,11 @@ void check_engine_config(const EngineConfig& c) {
   require(c.decimation >= 1, "decimation = " + std::to_string(c.decimation) + " (must be >= 1)");
   require(c.threads >= 1, "threads = " + std::to_string(c.threads) + " (must be >= 1)");
   require(std::isfinite(c.foot_contact_threshold) && c.foot_contact_threshold >= 0.0,
-          "foot_contact_threshold = " + num(c.foot_contact_threshold) + " (must be finite and >= 0)");
+          "foot_contact_threshold = " + base::num_float(c.foot_contact_threshold) + " (must be finite and >= 0)");
   for (std::size_t i = 0; i < c.scan_points.size(); ++i)
     for (int a = 0; a < 2; ++a)
       require(std::isfinite(c.scan_points[i][a]), "scan_points[" + std::to_string(i) + "][" + std::to_string(a) +
-                                                      "] = " + num(c.scan_points[i][a]) + " (must be finite)");
+                                                      "] = " + base::num_float(c.scan_points[i][a]) + " (must be finite)");
 }
 
 // the scratch of one thread part: a block's step workspace and detection scratch
@@ -275,7 +270,7 @@ Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field
   check_engine_config(c);
   if (num_envs < 1) throw std::invalid_argument("engine: num_envs = " + std::to_string(num_envs) + " (must be >= 1)");
   if (!(field_res > 0.0) || !std::isfinite(field_res))
-    throw std::invalid_argument("engine: field_res = " + num(field_res) + " (must be positive)");
+    throw std::invalid_argument("engine: field_res = " + base::num_float(field_res) + " (must be positive)");
   if (m.nbody > 32)
     throw std::invalid_argument("engine: the model has " + std::to_string(m.nbody) +
                                 " bodies; the lane solver's path masks hold at most 32");
@@ -294,8 +289,9 @@ void Engine::set_field(int e, const Heightfield* hf) {
   I.check_env(e, "set_field");
   if (hf == nullptr) throw std::invalid_argument("engine set_field: env " + std::to_string(e) + ": null field");
   if (std::fabs(hf->res() - I.res) > 1e-12 * I.res)
-    throw std::invalid_argument("engine set_field: env " + std::to_string(e) + ": field resolution " + num(hf->res()) +
-                                " m, the engine was built for " + num(I.res) + " m");
+    throw std::invalid_argument("engine set_field: env " + std::to_string(e) + ": field resolution " +
+                                base::num_float(hf->res()) + " m, the engine was built for " +
+                                base::num_float(I.res) + " m");
   I.for_copies(e, [&](int x) { I.field[x] = hf; });
 }
 
@@ -303,14 +299,17 @@ void Engine::set_params(int e, const Params<float>& p) {
   EngineImpl& I = *impl_;
   I.check_env(e, "set_params");
   const std::string env = "engine set_params: env " + std::to_string(e) + ": ";
-  if (!(std::isfinite(p.mu) && p.mu >= 0.0f)) throw std::invalid_argument(env + "mu = " + num(p.mu) + " (must be >= 0)");
+  if (!(std::isfinite(p.mu) && p.mu >= 0.0f))
+    throw std::invalid_argument(env + "mu = " + base::num_float(p.mu) + " (must be >= 0)");
   if (!std::isfinite(p.added_base_mass))
-    throw std::invalid_argument(env + "added_base_mass = " + num(p.added_base_mass) + " (must be finite)");
+    throw std::invalid_argument(env + "added_base_mass = " + base::num_float(p.added_base_mass) + " (must be finite)");
   if (!(p.added_base_mass > -float(I.m.body_mass[0])))
-    throw std::invalid_argument(env + "added_base_mass = " + num(p.added_base_mass) + " (the base mass " +
-                                num(I.m.body_mass[0]) + " kg plus it must stay positive)");
-  if (!(std::isfinite(p.kp) && p.kp >= 0.0f)) throw std::invalid_argument(env + "kp = " + num(p.kp) + " (must be >= 0)");
-  if (!(std::isfinite(p.kd) && p.kd >= 0.0f)) throw std::invalid_argument(env + "kd = " + num(p.kd) + " (must be >= 0)");
+    throw std::invalid_argument(env + "added_base_mass = " + base::num_float(p.added_base_mass) + " (the base mass " +
+                                base::num_float(I.m.body_mass[0]) + " kg plus it must stay positive)");
+  if (!(std::isfinite(p.kp) && p.kp >= 0.0f))
+    throw std::invalid_argument(env + "kp = " + base::num_float(p.kp) + " (must be >= 0)");
+  if (!(std::isfinite(p.kd) && p.kd >= 0.0f))
+    throw std::invalid_argument(env + "kd = " + base::num_float(p.kd) + " (must be >= 0)");
   I.for_copies(e, [&](int x) { set_lane(I.params[x / W], x % W, p); });
 }
 
@@ -328,11 +327,11 @@ void Engine::reset(int e, const float* q, const float* v) {
   for (int i = 0; i < m.nq; ++i)
     if (!std::isfinite(q[i]))
       throw std::invalid_argument("engine reset: env " + std::to_string(e) + ": q[" + std::to_string(i) +
-                                  "] = " + num(q[i]) + " (must be finite)");
+                                  "] = " + base::num_float(q[i]) + " (must be finite)");
   for (int i = 0; i < m.nv; ++i)
     if (!std::isfinite(v[i]))
       throw std::invalid_argument("engine reset: env " + std::to_string(e) + ": v[" + std::to_string(i) +
-                                  "] = " + num(v[i]) + " (must be finite)");
+                                  "] = " + base::num_float(v[i]) + " (must be finite)");
   const double qn = std::sqrt(double(q[3]) * q[3] + double(q[4]) * q[4] + double(q[5]) * q[5] + double(q[6]) * q[6]);
   if (!(qn > 1e-6))
     throw std::invalid_argument("engine reset: env " + std::to_string(e) + ": the base quaternion q[3:7] is zero");
@@ -476,7 +475,8 @@ void Engine::load(const std::string& blob, std::size_t& at) {
         else if ((k -= m.nv) < 3 * I.lay.nslot) field = "impulse[" + std::to_string(k) + "]";
         else if ((k -= 3 * I.lay.nslot) < 4) field = std::string("params.") + (k == 0 ? "mu" : k == 1 ? "added_base_mass" : k == 2 ? "kp" : "kd");
         else field = "foot_air_time[" + std::to_string(k - 4) + "]";
-        throw std::runtime_error("engine load: " + env + ": " + field + " = " + num(x[i]) + " (not finite)");
+        throw std::runtime_error("engine load: " + env + ": " + field + " = " + base::num_float(x[i]) +
+                                 " (not finite)");
       }
   }
   for (int e = 0; e < I.n; ++e) {

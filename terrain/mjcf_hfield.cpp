@@ -1,28 +1,18 @@
 #include "terrain/mjcf_hfield.h"
 
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
 
+#include "base/format.h"
+
 namespace terrain {
-
-namespace {
-
-// shortest round-trip decimal of a double
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
-}  // namespace
 
 MjcfHfield write_mjcf_hfield(const sim::Heightfield& f, const std::string& bin_path,
                              const std::string& file_ref, const std::string& name, double base) {
-  if (!(base > 0.0)) throw std::invalid_argument("mjcf hfield: base must be > 0, got " + num(base));
+  if (!(base > 0.0)) throw std::invalid_argument("mjcf hfield: base must be > 0, got " + base::num_double(base));
   const double zmin = f.min_height(), span = double(f.max_height()) - zmin;
   const double elevation = span > 0.0 ? span : 1.0;  // MuJoCo needs size[2] > 0
   std::vector<float> data(f.heights().size());
@@ -35,11 +25,12 @@ MjcfHfield write_mjcf_hfield(const sim::Heightfield& f, const std::string& bin_p
   out.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size() * sizeof(float)));
   if (!out) throw std::runtime_error("mjcf hfield: cannot write '" + bin_path + "'");
   MjcfHfield m;
-  m.asset = "<hfield name=\"" + name + "\" file=\"" + file_ref + "\" size=\"" + num(f.size_x() / 2) +
-            " " + num(f.size_y() / 2) + " " + num(elevation) + " " + num(base) + "\"/>";
+  m.asset = "<hfield name=\"" + name + "\" file=\"" + file_ref + "\" size=\"" + base::num_double(f.size_x() / 2) + " " +
+            base::num_double(f.size_y() / 2) + " " + base::num_double(elevation) + " " + base::num_double(base) +
+            "\"/>";
   m.geom = "<geom name=\"" + name + "\" type=\"hfield\" hfield=\"" + name + "\" pos=\"" +
-           num(f.origin_x() + f.size_x() / 2) + " " + num(f.origin_y() + f.size_y() / 2) + " " +
-           num(zmin) + "\"/>";
+           base::num_double(f.origin_x() + f.size_x() / 2) + " " + base::num_double(f.origin_y() + f.size_y() / 2) +
+           " " + base::num_double(zmin) + "\"/>";
   return m;
 }
 

@@ -1,15 +1,16 @@
 # Enforces the include rule (README "Modules and the include rule"): a module includes only
 # itself and the modules below it. Run: cmake -DROOT=<source dir> -P include_rule.cmake
-set(allowed_sim        sim)
-set(allowed_robot      sim robot)
-set(allowed_terrain    sim terrain)
-set(allowed_curriculum curriculum)
-set(allowed_rl         sim robot terrain rl)
-set(allowed_rl_ppo     rl)  # PPO knows nothing of the simulator
-set(herd_modules sim robot terrain curriculum rl tools)
+set(allowed_base       base)
+set(allowed_sim        base sim)
+set(allowed_robot      base sim robot)
+set(allowed_terrain    base sim terrain)
+set(allowed_curriculum base curriculum)
+set(allowed_rl         base sim robot terrain rl)
+set(allowed_rl_ppo     base rl)  # PPO knows nothing of the simulator
+set(herd_modules base sim robot terrain curriculum rl tools)
 
 set(violations "")
-foreach(module sim robot terrain curriculum rl)
+foreach(module base sim robot terrain curriculum rl)
   file(GLOB_RECURSE files "${ROOT}/${module}/*.h" "${ROOT}/${module}/*.cpp")
   foreach(f ${files})
     file(RELATIVE_PATH rel "${ROOT}" "${f}")

@@ -9,18 +9,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "base/format.h"
 #include "robot/anymal_d.h"
 #include "tools/support/rollout.h"
 
 namespace tools {
 
 namespace {
-
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
 
 // the training layout's fields, and the half size of the square the prototypes spawn in
 struct SceneSpec {
@@ -109,11 +104,11 @@ void check_bench_options(const BenchOptions& o) {
   check_int(o.patterns, "patterns", 1, 1024);
   check_int(o.decimation, "decimation", 1, 100);
   if (!std::isfinite(o.cell_seconds) || o.cell_seconds <= 0.0 || o.cell_seconds > 600.0)
-    throw std::invalid_argument("--cell-seconds " + num(o.cell_seconds) + " must be in (0, 600]");
+    throw std::invalid_argument("--cell-seconds " + base::num_double(o.cell_seconds) + " must be in (0, 600]");
   if (!std::isfinite(o.cell_budget) || o.cell_budget <= 0.0 || o.cell_budget > 3600.0)
-    throw std::invalid_argument("--cell-budget " + num(o.cell_budget) + " must be in (0, 3600]");
+    throw std::invalid_argument("--cell-budget " + base::num_double(o.cell_budget) + " must be in (0, 3600]");
   if (!std::isfinite(o.noise) || o.noise < 0.0 || o.noise > 1.0)
-    throw std::invalid_argument("--noise " + num(o.noise) + " must be in [0, 1] rad");
+    throw std::invalid_argument("--noise " + base::num_double(o.noise) + " must be in [0, 1] rad");
 }
 
 // ---- the workload ----

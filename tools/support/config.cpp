@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "base/format.h"
 #include "terrain/generators.h"
 
 #ifndef HERD_SOURCE_DIR
@@ -325,12 +326,7 @@ class Writer {
   }
 
  private:
-  void put(double x) {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    e_ << s.str();
-  }
+  void put(double x) { e_ << base::num_double(x); }
   void put(int x) { e_ << x; }
   void put(uint64_t x) { e_ << x; }
   void put(bool x) { e_ << (x ? "true" : "false"); }

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "base/format.h"
 #include "robot/anymal_d.h"
 #include "tools/support/train_loop.h"
 
@@ -36,7 +37,6 @@ class SubsetSource : public rl::TaskSource {
 };
 
 std::string csv_quote(const std::string& s) { return "\"" + s + "\""; }
-std::string num(double x) { return fmt::format("{:.6g}", x); }
 
 }  // namespace
 
@@ -164,14 +164,14 @@ EvalReport evaluate_run(const std::string& run_dir, const std::string& ckpt, con
     for (int d = 0; d < space.num_dims(); ++d) {
       if (space.dim(d).kind == curriculum::DimKind::Continuous) {
         const curriculum::Interval iv = space.interval(t, d);
-        csv << "," << num(iv.a) << "," << num(iv.b);
+        csv << "," << base::num(iv.a) << "," << base::num(iv.b);
       } else {
         csv << "," << space.category_name(t, d);
       }
     }
-    csv << "," << m.episodes << "," << num(m.mean_epte_vx) << "," << num(m.mean_epte_wz) << "," << num(m.survival_rate)
-        << "," << num(m.mean_alive_steps) << "," << num(m.mean_reward) << "," << num(m.success_rate) << ","
-        << (m.success ? 1 : 0) << "\n";
+    csv << "," << m.episodes << "," << base::num(m.mean_epte_vx) << "," << base::num(m.mean_epte_wz) << ","
+        << base::num(m.survival_rate) << "," << base::num(m.mean_alive_steps) << "," << base::num(m.mean_reward) << ","
+        << base::num(m.success_rate) << "," << (m.success ? 1 : 0) << "\n";
     if (o.out)
       *o.out << fmt::format("{:<44} {:>8} {:>9.1f}% {:>9.1f}% {:>8.1f}% {:>8.1f} {:>9.3f} {:>7}\n", space.task_name(t),
                             m.episodes, 100 * m.mean_epte_vx, 100 * m.mean_epte_wz, 100 * m.survival_rate,

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "base/format.h"
 #include "robot/anymal_d.h"
 #include "robot/mjcf.h"
 
@@ -17,20 +18,15 @@ namespace tools {
 
 namespace {
 
-std::string num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 void check_options(const MujocoSceneOptions& o) {
   auto positive = [](double v, const char* name) {
     if (!std::isfinite(v) || v <= 0.0)
-      throw std::invalid_argument(std::string("mujoco scene: ") + name + " = " + num(v) + " must be positive");
+      throw std::invalid_argument(std::string("mujoco scene: ") + name + " = " + base::num_double(v) +
+                                  " must be positive");
   };
   auto finite_nonneg = [](double v, const char* name) {
     if (!std::isfinite(v) || v < 0.0)
-      throw std::invalid_argument(std::string("mujoco scene: ") + name + " = " + num(v) +
+      throw std::invalid_argument(std::string("mujoco scene: ") + name + " = " + base::num_double(v) +
                                   " must be finite and >= 0");
   };
   positive(o.dt, "dt");

@@ -9,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "base/format.h"
+
 namespace tools {
 
 namespace {
@@ -40,8 +42,6 @@ void check_finite(const std::vector<double>& v, const char* what) {
   for (size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i])) throw std::runtime_error(fmt::format("{} entry {} = {} is not finite", what, i, v[i]));
 }
-
-std::string field(double x) { return fmt::format("{:.9g}", x); }
 
 }  // namespace
 
@@ -149,12 +149,13 @@ void StageLog::end_stage(const curriculum::Curriculum& cur, const std::vector<do
       seen += 1;
       seen_success += ok;
       reward_sum += reward_[t];
-      ep = fmt::format("{},{},{},{}", field(vx), field(wz), field(alive), ok ? 1 : 0);
+      ep = fmt::format("{},{},{},{}", base::num_float(vx), base::num_float(wz), base::num_float(alive), ok ? 1 : 0);
     }
     if (tasks_csv_.is_open()) {
-      rows += fmt::format("{},{},{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), t, field(used.at(t)), n,
-                          n > 0 ? field(reward_[t] / n) : "", est.has_estimate(t) ? field(est.estimate(t)) : "",
-                          field(score.at(t)), ep);
+      rows +=
+          fmt::format("{},{},{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), t, base::num_float(used.at(t)), n,
+                      n > 0 ? base::num_float(reward_[t] / n) : "",
+                      est.has_estimate(t) ? base::num_float(est.estimate(t)) : "", base::num_float(score.at(t)), ep);
     }
   }
   long success = 0;
@@ -163,8 +164,9 @@ void StageLog::end_stage(const curriculum::Curriculum& cur, const std::vector<do
   last_episodes_ = episodes;
   if (tasks_csv_.is_open()) {
     tasks_csv_ << rows << std::flush;
-    stages_csv_ << fmt::format("{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), episodes, seen, field(success_rate_),
-                               seen ? field(double(seen_success) / seen) : "", episodes ? field(reward_sum / episodes) : "")
+    stages_csv_ << fmt::format("{},{},{},{},{},{},{}\n", cur.iteration(), cur.stage(), episodes, seen,
+                               base::num_float(success_rate_), seen ? base::num_float(double(seen_success) / seen) : "",
+                               episodes ? base::num_float(reward_sum / episodes) : "")
                 << std::flush;
   }
   std::fill(count_.begin(), count_.end(), 0);

@@ -13,6 +13,7 @@
 #include <regex>
 #include <stdexcept>
 
+#include "base/format.h"
 #include "robot/anymal_d.h"
 #include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
@@ -408,7 +409,7 @@ std::string train(const TrainOptions& opt) {
     csv << s.iteration;
     for (size_t i = 0; i < tags.size(); ++i) {
       csv << ",";
-      if (vals[i]) csv << fmt::format("{:.9g}", *vals[i]);
+      if (vals[i]) csv << base::num_float(*vals[i]);
       j[tags[i]] = vals[i] ? nlohmann::json(*vals[i]) : nlohmann::json(nullptr);
     }
     csv << "\n" << std::flush;
