@@ -175,6 +175,174 @@ sim::Mat3d mat3(const Matrix3d& m) {
   return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
 }
 
+// the inertia tensor of an <inertial> about its origin, in its frame
+Matrix3d inertia_matrix(const urdf::Inertial& in) {
+  Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  return I;
+}
+
+// the file scanned and checked, then parsed by urdfdom
+struct Parsed {
+  Scan scan;
+  urdf::ModelInterfaceSharedPtr urdf;
+};
+
+// the scan: file order, line numbers, NaN/Inf and tree checks before urdfdom sees the text
+Parsed parse(const std::string& xml, const std::string& src) {
+  Parsed p;
+  std::vector<XmlElement> els;
+  std::string scan_error;
+  const bool scanned = scan_xml(xml, els, scan_error);
+  if (scanned) {
+    check_numbers(els, src);
+    p.scan = scan_structure(els);
+    check_tree(p.scan, src);
+  }
+  std::string messages;
+  p.urdf = parse_with_urdfdom(xml, messages);
+  if (!p.urdf) {
+    if (messages.empty()) messages = "urdfdom rejected the file";
+    if (!scanned) messages += " (" + scan_error + ")";
+    throw UrdfError(src + ": malformed URDF: " + messages);
+  }
+  if (!scanned) throw UrdfError(src + ": cannot follow the XML structure: " + scan_error);
+  return p;
+}
+
+// "<src>:<line>: link 'x'": where the scan found an element, for messages (line 0 if it did not)
+class Places {
+ public:
+  Places(const std::string& src, const Scan& scan) : src(src), scan_(scan) {
+    for (const auto& j : scan.joints) joint_by_name_[j.name] = &j;
+  }
+  std::string link(const std::string& name) const { return at(link_scan(name).line) + ": link '" + name + "'"; }
+  std::string joint(const std::string& name) const {
+    auto it = joint_by_name_.find(name);
+    return at(it == joint_by_name_.end() ? 0 : it->second->line) + ": joint '" + name + "'";
+  }
+  // the joint's type as the file writes it
+  std::string joint_type(const std::string& name) const {
+    auto it = joint_by_name_.find(name);
+    return it != joint_by_name_.end() ? it->second->type : "?";
+  }
+  // collision c of a link, at its own line when the scan has it
+  std::string collision(const std::string& link, size_t c) const {
+    const Scan::Link& l = link_scan(link);
+    return at(c < l.collision_lines.size() ? l.collision_lines[c] : l.line) + ": link '" + link + "' <collision> " +
+           std::to_string(c);
+  }
+
+  const std::string& src;
+
+ private:
+  std::string at(int line) const { return src + ":" + std::to_string(line); }
+  const Scan::Link& link_scan(const std::string& name) const {
+    static const Scan::Link unknown;
+    auto it = scan_.links.find(name);
+    return it == scan_.links.end() ? unknown : it->second;
+  }
+  const Scan& scan_;
+  std::map<std::string, const Scan::Joint*> joint_by_name_;
+};
+
+std::set<std::string> frozen_joints(const urdf::ModelInterface& u, const std::vector<std::string>& freeze,
+                                    const std::string& src) {
+  std::set<std::string> frozen;
+  for (const auto& f : freeze) {
+    if (!u.joints_.count(f)) throw UrdfError(src + ": frozen joint '" + f + "' does not exist in the URDF");
+    frozen.insert(f);
+  }
+  return frozen;
+}
+
+// supported type, finite numbers, a non-zero axis, ordered limits
+void check_joint(const std::string& name, const urdf::Joint& j, const Places& places) {
+  const std::string at = places.joint(name);
+  check_finite_pose(j.parent_to_joint_origin_transform, at);
+  if (j.type == urdf::Joint::FLOATING || j.type == urdf::Joint::PLANAR || j.type == urdf::Joint::UNKNOWN)
+    throw UrdfError(at + ": unsupported joint type '" + places.joint_type(name) +
+                    "' inside the tree (Herd takes revolute, continuous, prismatic, fixed)");
+  if (j.type == urdf::Joint::FIXED) return;
+  if (j.mimic)
+    throw UrdfError(at + ": <mimic> of joint '" + j.mimic->joint_name +
+                    "' is not supported (every joint is independent)");
+  Vector3d a(j.axis.x, j.axis.y, j.axis.z);
+  if (!a.allFinite()) throw UrdfError(at + ": <axis> is not finite");
+  if (a.norm() < 1e-12)
+    throw UrdfError(at + ": zero joint axis xyz=\"" + base::num_double(a.x()) + " " + base::num_double(a.y()) + " " +
+                    base::num_double(a.z()) + "\"");
+  if (j.limits) {
+    const auto& l = *j.limits;
+    for (double v : {l.lower, l.upper, l.effort, l.velocity})
+      if (!std::isfinite(v)) throw UrdfError(at + ": <limit> is not finite");
+    if (j.type != urdf::Joint::CONTINUOUS && l.lower > l.upper)
+      throw UrdfError(at + ": <limit> lower=" + base::num_double(l.lower) +
+                      " is above upper=" + base::num_double(l.upper));
+    if (l.effort < 0 || l.velocity < 0)
+      throw UrdfError(at + ": <limit> effort=" + base::num_double(l.effort) +
+                      " velocity=" + base::num_double(l.velocity) + " must not be negative");
+  }
+  if (j.dynamics && !(std::isfinite(j.dynamics->damping) && std::isfinite(j.dynamics->friction)))
+    throw UrdfError(at + ": <dynamics> is not finite");
+}
+
+// finite numbers, non-negative mass, positive semi-definite inertia
+void check_inertial(const urdf::Inertial& in, const std::string& at) {
+  check_finite_pose(in.origin, at);
+  for (double v : {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
+    if (!std::isfinite(v)) throw UrdfError(at + " is not finite");
+  if (in.mass < 0) throw UrdfError(at + ": negative mass " + base::num_double(in.mass));
+  Eigen::SelfAdjointEigenSolver<Matrix3d> es(inertia_matrix(in));
+  double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().cwiseAbs().maxCoeff();
+  if (lo < -1e-12 * std::max(hi, 1.0))
+    throw UrdfError(at + ": inertia is not positive semi-definite (smallest eigenvalue " + base::num_double(lo) + ")");
+}
+
+// a finite pose and a primitive with positive sizes
+void check_collision(const urdf::Collision& col, const std::string& at) {
+  check_finite_pose(col.origin, at);
+  if (!col.geometry) throw UrdfError(at + ": no geometry");
+  auto positive = [&](double v, const char* what) {
+    if (!(std::isfinite(v) && v > 0))
+      throw UrdfError(at + ": " + what + "=" + base::num_double(v) + " must be positive");
+  };
+  switch (col.geometry->type) {
+    case urdf::Geometry::SPHERE:
+      positive(static_cast<const urdf::Sphere&>(*col.geometry).radius, "sphere radius");
+      break;
+    case urdf::Geometry::BOX: {
+      const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
+      positive(d.x, "box size x");
+      positive(d.y, "box size y");
+      positive(d.z, "box size z");
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
+      positive(cy.radius, "cylinder radius");
+      positive(cy.length, "cylinder length");
+      break;
+    }
+    default:
+      throw UrdfError(at + ": unsupported collision geometry 'mesh' (Herd takes sphere, box, cylinder)");
+  }
+}
+
+// every link's inertial and collisions, then a positive total mass
+void check_links(const urdf::ModelInterface& u, const Places& places) {
+  double total = 0.0;
+  for (const auto& [name, l] : u.links_) {
+    if (l->inertial) {
+      check_inertial(*l->inertial, places.link(name) + ": <inertial>");
+      total += l->inertial->mass;
+    }
+    for (size_t c = 0; c < l->collision_array.size(); ++c)
+      check_collision(*l->collision_array[c], places.collision(name, c));
+  }
+  if (!(total > 0)) throw UrdfError(places.src + ": total mass " + base::num_double(total) + " kg is not positive");
+}
+
 // one link lumped into a moving body: its pose in the body frame
 struct Lumped {
   urdf::LinkConstSharedPtr link;
@@ -182,159 +350,36 @@ struct Lumped {
   Isometry3d x_body_link = Isometry3d::Identity();
 };
 
-}  // namespace
-
-sim::Model load_urdf_string(const std::string& xml, const std::string& src,
-                            const std::vector<std::string>& freeze) {
-  // the scan: file order, line numbers, NaN/Inf and tree checks before urdfdom sees the text
-  std::vector<XmlElement> els;
-  std::string scan_error;
-  const bool scanned = scan_xml(xml, els, scan_error);
-  Scan scan;
-  if (scanned) {
-    check_numbers(els, src);
-    scan = scan_structure(els);
-    check_tree(scan, src);
-  }
-  std::string messages;
-  urdf::ModelInterfaceSharedPtr u = parse_with_urdfdom(xml, messages);
-  if (!u) {
-    if (messages.empty()) messages = "urdfdom rejected the file";
-    if (!scanned) messages += " (" + scan_error + ")";
-    throw UrdfError(src + ": malformed URDF: " + messages);
-  }
-  if (!scanned) throw UrdfError(src + ": cannot follow the XML structure: " + scan_error);
-
-  auto link_at = [&](const std::string& l) {
-    auto it = scan.links.find(l);
-    return src + ":" + std::to_string(it == scan.links.end() ? 0 : it->second.line) + ": link '" + l + "'";
-  };
-  std::map<std::string, const Scan::Joint*> joint_by_name;
-  for (const auto& j : scan.joints) joint_by_name[j.name] = &j;
-  auto joint_at = [&](const std::string& j) {
-    auto it = joint_by_name.find(j);
-    return src + ":" + std::to_string(it == joint_by_name.end() ? 0 : it->second->line) + ": joint '" + j + "'";
-  };
-
-  std::set<std::string> frozen;
-  for (const auto& f : freeze) {
-    if (!u->joints_.count(f)) throw UrdfError(src + ": frozen joint '" + f + "' does not exist in the URDF");
-    frozen.insert(f);
-  }
-
-  // joints: supported types, finite numbers, unit axes, ordered limits
-  for (const auto& [name, j] : u->joints_) {
-    const std::string at = joint_at(name);
-    check_finite_pose(j->parent_to_joint_origin_transform, at);
-    if (j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR || j->type == urdf::Joint::UNKNOWN) {
-      auto it = joint_by_name.find(name);
-      throw UrdfError(at + ": unsupported joint type '" + (it != joint_by_name.end() ? it->second->type : "?") +
-                      "' inside the tree (Herd takes revolute, continuous, prismatic, fixed)");
-    }
-    if (j->type == urdf::Joint::FIXED) continue;
-    if (j->mimic)
-      throw UrdfError(at + ": <mimic> of joint '" + j->mimic->joint_name + "' is not supported (every joint is independent)");
-    Vector3d a(j->axis.x, j->axis.y, j->axis.z);
-    if (!a.allFinite()) throw UrdfError(at + ": <axis> is not finite");
-    if (a.norm() < 1e-12)
-      throw UrdfError(at + ": zero joint axis xyz=\"" + base::num_double(a.x()) + " " + base::num_double(a.y()) + " " +
-                      base::num_double(a.z()) + "\"");
-    if (j->limits) {
-      const auto& l = *j->limits;
-      for (double v : {l.lower, l.upper, l.effort, l.velocity})
-        if (!std::isfinite(v)) throw UrdfError(at + ": <limit> is not finite");
-      if (j->type != urdf::Joint::CONTINUOUS && l.lower > l.upper)
-        throw UrdfError(at + ": <limit> lower=" + base::num_double(l.lower) +
-                        " is above upper=" + base::num_double(l.upper));
-      if (l.effort < 0 || l.velocity < 0)
-        throw UrdfError(at + ": <limit> effort=" + base::num_double(l.effort) +
-                        " velocity=" + base::num_double(l.velocity) + " must not be negative");
-    }
-    if (j->dynamics && !(std::isfinite(j->dynamics->damping) && std::isfinite(j->dynamics->friction)))
-      throw UrdfError(at + ": <dynamics> is not finite");
-  }
-
-  // links: finite inertials, non-negative mass, positive semi-definite inertia, primitive collisions
-  double total = 0.0;
-  for (const auto& [name, l] : u->links_) {
-    if (l->inertial) {
-      const auto& in = *l->inertial;
-      const std::string at = link_at(name) + ": <inertial>";
-      check_finite_pose(in.origin, at);
-      for (double v : {in.mass, in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz})
-        if (!std::isfinite(v)) throw UrdfError(at + " is not finite");
-      if (in.mass < 0) throw UrdfError(at + ": negative mass " + base::num_double(in.mass));
-      Matrix3d I;
-      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-      Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
-      double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().cwiseAbs().maxCoeff();
-      if (lo < -1e-12 * std::max(hi, 1.0))
-        throw UrdfError(at + ": inertia is not positive semi-definite (smallest eigenvalue " +
-                        base::num_double(lo) + ")");
-      total += in.mass;
-    }
-    const auto& lines = scan.links[name].collision_lines;
-    for (size_t c = 0; c < l->collision_array.size(); ++c) {
-      const auto& col = *l->collision_array[c];
-      const std::string at = src + ":" + std::to_string(c < lines.size() ? lines[c] : scan.links[name].line) +
-                             ": link '" + name + "' <collision> " + std::to_string(c);
-      check_finite_pose(col.origin, at);
-      if (!col.geometry) throw UrdfError(at + ": no geometry");
-      auto positive = [&](double v, const char* what) {
-        if (!(std::isfinite(v) && v > 0))
-          throw UrdfError(at + ": " + what + "=" + base::num_double(v) + " must be positive");
-      };
-      switch (col.geometry->type) {
-        case urdf::Geometry::SPHERE:
-          positive(static_cast<const urdf::Sphere&>(*col.geometry).radius, "sphere radius");
-          break;
-        case urdf::Geometry::BOX: {
-          const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
-          positive(d.x, "box size x");
-          positive(d.y, "box size y");
-          positive(d.z, "box size z");
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
-          positive(cy.radius, "cylinder radius");
-          positive(cy.length, "cylinder length");
-          break;
-        }
-        default:
-          throw UrdfError(at + ": unsupported collision geometry 'mesh' (Herd takes sphere, box, cylinder)");
-      }
-    }
-  }
-  if (!(total > 0)) throw UrdfError(src + ": total mass " + base::num_double(total) + " kg is not positive");
-
-  // children in file order
-  std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children;
-  for (const auto& j : scan.joints) {
-    auto it = u->joints_.find(j.name);
-    if (it != u->joints_.end()) children[it->second->parent_link_name].push_back(it->second);
-  }
-
-  // depth first from the root: a moving joint starts a body, a fixed or frozen one lumps
-  sim::Model m;
-  m.name = u->getName();
-  m.source = src;
+// the links lumped into moving bodies (visit order) and each body's joint (none for the base)
+struct Lumping {
   std::vector<Lumped> lumped;
   std::vector<urdf::JointConstSharedPtr> body_joint;
+};
+
+// depth first from the root, children in file order: a moving joint starts a body, a fixed or
+// frozen one lumps; fills the model's body tree
+Lumping lump_tree(const urdf::ModelInterface& u, const Scan& scan, const std::set<std::string>& frozen,
+                  const Places& places, sim::Model& m) {
+  std::map<std::string, std::vector<urdf::JointConstSharedPtr>> children;
+  for (const auto& j : scan.joints) {
+    auto it = u.joints_.find(j.name);
+    if (it != u.joints_.end()) children[it->second->parent_link_name].push_back(it->second);
+  }
+  Lumping t;
   std::set<std::string> seen;
   auto visit = [&](auto&& self, urdf::LinkConstSharedPtr link, int body, const Isometry3d& x) -> void {
-    if (!seen.insert(link->name).second) throw UrdfError(link_at(link->name) + ": reached twice (kinematic loop)");
-    lumped.push_back({link, body, x});
+    if (!seen.insert(link->name).second) throw UrdfError(places.link(link->name) + ": reached twice (kinematic loop)");
+    t.lumped.push_back({link, body, x});
     for (const auto& j : children[link->name]) {
-      urdf::LinkConstSharedPtr child = u->getLink(j->child_link_name);
-      if (!child) throw UrdfError(joint_at(j->name) + ": child link '" + j->child_link_name + "' not found");
+      urdf::LinkConstSharedPtr child = u.getLink(j->child_link_name);
+      if (!child) throw UrdfError(places.joint(j->name) + ": child link '" + j->child_link_name + "' not found");
       Isometry3d xj = x * to_iso(j->parent_to_joint_origin_transform);
       if (j->type == urdf::Joint::FIXED || frozen.count(j->name)) {
         self(self, child, body, xj);
         continue;
       }
       const int b = m.nbody++;
-      body_joint.push_back(j);
+      t.body_joint.push_back(j);
       m.body_name.push_back(child->name);
       m.body_parent.push_back(body);
       m.body_pos.push_back(vec3(xj.translation()));
@@ -342,22 +387,24 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
       self(self, child, b, Isometry3d::Identity());
     }
   };
-  urdf::LinkConstSharedPtr root = u->getRoot();
+  urdf::LinkConstSharedPtr root = u.getRoot();
   m.nbody = 1;
   m.body_name.push_back(root->name);
   m.body_parent.push_back(-1);
   m.body_pos.push_back({0, 0, 0});
   m.body_rot.push_back(mat3(Matrix3d::Identity()));
-  body_joint.push_back(nullptr);
+  t.body_joint.push_back(nullptr);
   visit(visit, root, 0, Isometry3d::Identity());
-  if (seen.size() != u->links_.size())
-    for (const auto& [name, l] : u->links_)
-      if (!seen.count(name)) throw UrdfError(link_at(name) + ": not reachable from the root link (kinematic loop)");
+  if (seen.size() != u.links_.size())
+    for (const auto& [name, l] : u.links_)
+      if (!seen.count(name)) throw UrdfError(places.link(name) + ": not reachable from the root link (kinematic loop)");
+  return t;
+}
 
-  // mass properties per body, two passes: centre of mass, then rotated inertias about it
+// each body's mass and centre of mass: the sums over its links
+void lump_masses(const std::vector<Lumped>& lumped, const Places& places, sim::Model& m) {
   m.body_mass.assign(m.nbody, 0.0);
   std::vector<Vector3d> first(m.nbody, Vector3d::Zero());
-  std::vector<Matrix3d> inertia(m.nbody, Matrix3d::Zero());
   for (const auto& lp : lumped) {
     if (!lp.link->inertial) continue;
     const auto& in = *lp.link->inertial;
@@ -367,20 +414,23 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
   m.body_com.resize(m.nbody);
   for (int b = 0; b < m.nbody; ++b) {
     if (!(m.body_mass[b] > 0))
-      throw UrdfError(link_at(m.body_name[b]) + ": moving body with lumped mass " + base::num_double(m.body_mass[b]) +
-                      " kg (its inertia is not positive definite)");
+      throw UrdfError(places.link(m.body_name[b]) + ": moving body with lumped mass " +
+                      base::num_double(m.body_mass[b]) + " kg (its inertia is not positive definite)");
     m.body_com[b] = vec3(first[b] / m.body_mass[b]);
   }
+}
+
+// each body's inertia about its centre of mass: its links' inertias rotated and moved there
+void lump_inertias(const std::vector<Lumped>& lumped, const Places& places, sim::Model& m) {
+  std::vector<Matrix3d> inertia(m.nbody, Matrix3d::Zero());
   for (const auto& lp : lumped) {
     if (!lp.link->inertial) continue;
     const auto& in = *lp.link->inertial;
     Isometry3d xi = lp.x_body_link * to_iso(in.origin);
-    Matrix3d I;
-    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
     const auto& c = m.body_com[lp.body];
     Vector3d d = xi.translation() - Vector3d(c[0], c[1], c[2]);
     // I_B = R I R^T + m (|d|^2 E - d d^T)   (rotation, then the parallel-axis theorem)
-    inertia[lp.body] += xi.linear() * I * xi.linear().transpose() +
+    inertia[lp.body] += xi.linear() * inertia_matrix(in) * xi.linear().transpose() +
                         in.mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
   }
   m.body_inertia.resize(m.nbody);
@@ -388,18 +438,20 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
     Matrix3d I = 0.5 * (inertia[b] + inertia[b].transpose());
     Eigen::SelfAdjointEigenSolver<Matrix3d> es(I);
     Vector3d ev = es.eigenvalues();  // ascending
+    const std::string moments =
+        base::num_double(ev[0]) + ", " + base::num_double(ev[1]) + ", " + base::num_double(ev[2]);
     if (!(ev[0] > 1e-12 * std::max(ev[2], 1e-300)))
-      throw UrdfError(link_at(m.body_name[b]) + ": lumped inertia of the moving body is not positive definite "
-                      "(principal moments " + base::num_double(ev[0]) + ", " + base::num_double(ev[1]) + ", " +
-                      base::num_double(ev[2]) + ")");
+      throw UrdfError(places.link(m.body_name[b]) + ": lumped inertia of the moving body is not positive definite "
+                      "(principal moments " + moments + ")");
     if (ev[0] + ev[1] < ev[2] * (1 - 1e-9))
-      throw UrdfError(link_at(m.body_name[b]) + ": lumped principal moments " + base::num_double(ev[0]) + ", " +
-                      base::num_double(ev[1]) + ", " + base::num_double(ev[2]) +
+      throw UrdfError(places.link(m.body_name[b]) + ": lumped principal moments " + moments +
                       " violate the triangle inequality A + B >= C");
     m.body_inertia[b] = mat3(I);
   }
+}
 
-  // joints: joint j moves body j + 1
+// joint j moves body j + 1
+void add_joints(const std::vector<urdf::JointConstSharedPtr>& body_joint, sim::Model& m) {
   m.njnt = m.nbody - 1;
   for (int b = 1; b < m.nbody; ++b) {
     const auto& j = *body_joint[b];
@@ -417,40 +469,64 @@ sim::Model load_urdf_string(const std::string& xml, const std::string& src,
   }
   m.nq = 7 + m.njnt;
   m.nv = 6 + m.njnt;
+}
 
-  // collision primitives, body by body, each body's links in visit order
-  for (int b = 0; b < m.nbody; ++b) {
-    for (const auto& lp : lumped) {
-      if (lp.body != b) continue;
-      for (size_t c = 0; c < lp.link->collision_array.size(); ++c) {
-        const auto& col = *lp.link->collision_array[c];
-        Isometry3d xg = lp.x_body_link * to_iso(col.origin);
-        m.geom_name.push_back(!col.name.empty() ? col.name : lp.link->name + "/" + std::to_string(c));
-        m.geom_body.push_back(b);
-        m.geom_pos.push_back(vec3(xg.translation()));
-        m.geom_rot.push_back(mat3(xg.linear()));
-        switch (col.geometry->type) {
-          case urdf::Geometry::SPHERE:
-            m.geom_type.push_back(sim::GeomType::Sphere);
-            m.geom_size.push_back({static_cast<const urdf::Sphere&>(*col.geometry).radius, 0.0, 0.0});
-            break;
-          case urdf::Geometry::BOX: {
-            const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
-            m.geom_type.push_back(sim::GeomType::Box);
-            m.geom_size.push_back({0.5 * d.x, 0.5 * d.y, 0.5 * d.z});
-            break;
-          }
-          default: {
-            const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
-            m.geom_type.push_back(sim::GeomType::Cylinder);
-            m.geom_size.push_back({cy.radius, 0.5 * cy.length, 0.0});
-            break;
-          }
-        }
-      }
+// one collision primitive of body b, named by the <collision> name or "<link>/<index>"
+void add_geom(const Lumped& lp, size_t c, int b, sim::Model& m) {
+  const auto& col = *lp.link->collision_array[c];
+  Isometry3d xg = lp.x_body_link * to_iso(col.origin);
+  m.geom_name.push_back(!col.name.empty() ? col.name : lp.link->name + "/" + std::to_string(c));
+  m.geom_body.push_back(b);
+  m.geom_pos.push_back(vec3(xg.translation()));
+  m.geom_rot.push_back(mat3(xg.linear()));
+  switch (col.geometry->type) {
+    case urdf::Geometry::SPHERE:
+      m.geom_type.push_back(sim::GeomType::Sphere);
+      m.geom_size.push_back({static_cast<const urdf::Sphere&>(*col.geometry).radius, 0.0, 0.0});
+      break;
+    case urdf::Geometry::BOX: {
+      const auto& d = static_cast<const urdf::Box&>(*col.geometry).dim;
+      m.geom_type.push_back(sim::GeomType::Box);
+      m.geom_size.push_back({0.5 * d.x, 0.5 * d.y, 0.5 * d.z});
+      break;
+    }
+    default: {
+      const auto& cy = static_cast<const urdf::Cylinder&>(*col.geometry);
+      m.geom_type.push_back(sim::GeomType::Cylinder);
+      m.geom_size.push_back({cy.radius, 0.5 * cy.length, 0.0});
+      break;
     }
   }
+}
+
+// collision primitives, body by body, each body's links in visit order
+void add_geoms(const std::vector<Lumped>& lumped, sim::Model& m) {
+  for (int b = 0; b < m.nbody; ++b)
+    for (const auto& lp : lumped)
+      if (lp.body == b)
+        for (size_t c = 0; c < lp.link->collision_array.size(); ++c) add_geom(lp, c, b, m);
   m.ngeom = static_cast<int>(m.geom_name.size());
+}
+
+}  // namespace
+
+sim::Model load_urdf_string(const std::string& xml, const std::string& src, const std::vector<std::string>& freeze) {
+  const Parsed p = parse(xml, src);
+  const urdf::ModelInterface& u = *p.urdf;
+  const Places places(src, p.scan);
+  const std::set<std::string> frozen = frozen_joints(u, freeze, src);
+  for (const auto& [name, j] : u.joints_) check_joint(name, *j, places);
+  check_links(u, places);
+
+  sim::Model m;
+  m.name = u.getName();
+  m.source = src;
+  const Lumping t = lump_tree(u, p.scan, frozen, places, m);
+  // mass properties per body, two passes: centre of mass, then rotated inertias about it
+  lump_masses(t.lumped, places, m);
+  lump_inertias(t.lumped, places, m);
+  add_joints(t.body_joint, m);
+  add_geoms(t.lumped, m);
   return m;
 }
 

@@ -52,115 +52,119 @@ std::string decode_entities(const std::string& s) {
   return out;
 }
 
+// the scan's place in the text (index and line) and where it writes why it stopped
+struct Cursor {
+  const std::string& xml;
+  std::string& error;
+  size_t i = 0;
+  int line = 1;
+
+  // advance to position `to`, counting newlines
+  void advance(size_t to) {
+    for (; i < to && i < xml.size(); ++i)
+      if (xml[i] == '\n') ++line;
+  }
+  // stop with "line <line>: <what>"
+  bool fail(const std::string& what) {
+    error = "line " + std::to_string(line) + ": " + what;
+    return false;
+  }
+  // skip past the terminator `end` of a construct that started at i
+  bool skip_past(const char* end, const char* what) {
+    size_t e = xml.find(end, i);
+    if (e == std::string::npos) return fail(std::string("unterminated ") + what);
+    advance(e + std::strlen(end));
+    return true;
+  }
+};
+
+// a closing tag at c.i: it must match the innermost open element
+bool closing_tag(Cursor& c, const std::vector<XmlElement>& out, std::vector<int>& open) {
+  size_t e = c.xml.find('>', c.i);
+  if (e == std::string::npos) return c.fail("unterminated closing tag");
+  std::string name = c.xml.substr(c.i + 2, e - c.i - 2);
+  while (!name.empty() && is_space(name.back())) name.pop_back();
+  if (open.empty() || out[open.back()].tag != name) {
+    c.fail("unexpected </" + name + ">");
+    if (!open.empty())
+      c.error += " while <" + out[open.back()].tag + "> of line " + std::to_string(out[open.back()].line) + " is open";
+    return false;
+  }
+  open.pop_back();
+  c.advance(e + 1);
+  return true;
+}
+
+// a start tag's attributes from p up to its '>' or '/>' (then `closed`); false if the tag is malformed
+bool read_attributes(const std::string& xml, size_t& p, XmlElement& el, bool& closed) {
+  const size_t n = xml.size();
+  while (p < n) {
+    while (p < n && is_space(xml[p])) ++p;
+    if (p >= n) break;
+    if (xml[p] == '>') {
+      ++p;
+      return true;
+    }
+    if (xml.compare(p, 2, "/>") == 0) {
+      closed = true;
+      p += 2;
+      return true;
+    }
+    size_t a = p;
+    while (p < n && is_name_char(xml[p])) ++p;
+    std::string aname = xml.substr(a, p - a);
+    while (p < n && is_space(xml[p])) ++p;
+    if (aname.empty() || p >= n || xml[p] != '=') break;
+    ++p;
+    while (p < n && is_space(xml[p])) ++p;
+    if (p >= n || (xml[p] != '"' && xml[p] != '\'')) break;
+    char q = xml[p++];
+    size_t e = xml.find(q, p);
+    if (e == std::string::npos) break;
+    el.attrs.emplace_back(aname, decode_entities(xml.substr(p, e - p)));
+    p = e + 1;
+  }
+  return false;
+}
+
+// a start tag at c.i: name, attributes, then '>' (the element opens) or '/>'
+bool start_tag(Cursor& c, std::vector<XmlElement>& out, std::vector<int>& open) {
+  XmlElement el;
+  el.line = c.line;
+  el.parent = open.empty() ? -1 : open.back();
+  el.depth = static_cast<int>(open.size());
+  size_t p = c.i + 1;
+  while (p < c.xml.size() && is_name_char(c.xml[p])) ++p;
+  el.tag = c.xml.substr(c.i + 1, p - c.i - 1);
+  if (el.tag.empty()) return c.fail("'<' without an element name");
+  bool closed = false;
+  if (!read_attributes(c.xml, p, el, closed)) return c.fail("malformed start tag <" + el.tag + ">");
+  if (el.depth == 0 && !out.empty() && open.empty()) return c.fail("a second document element <" + el.tag + ">");
+  out.push_back(std::move(el));
+  if (!closed) open.push_back(static_cast<int>(out.size()) - 1);
+  c.advance(p);
+  return true;
+}
+
 }  // namespace
 
 bool scan_xml(const std::string& xml, std::vector<XmlElement>& out, std::string& error) {
   out.clear();
-  std::vector<int> stack;
-  int line = 1;
-  size_t i = 0, n = xml.size();
-  // advance to position `to`, counting newlines
-  auto advance = [&](size_t to) {
-    for (; i < to && i < n; ++i)
-      if (xml[i] == '\n') ++line;
-  };
-  // skip past the terminator `end` of a construct that started at i
-  auto skip_past = [&](const char* end, const char* what) {
-    size_t e = xml.find(end, i);
-    if (e == std::string::npos) {
-      error = "line " + std::to_string(line) + ": unterminated " + what;
-      return false;
-    }
-    advance(e + std::strlen(end));
-    return true;
-  };
-  while (i < n) {
-    if (xml[i] != '<') {
-      advance(i + 1);
-      continue;
-    }
-    if (xml.compare(i, 4, "<!--") == 0) {
-      if (!skip_past("-->", "comment")) return false;
-    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
-      if (!skip_past("]]>", "CDATA section")) return false;
-    } else if (xml.compare(i, 2, "<?") == 0) {
-      if (!skip_past("?>", "processing instruction")) return false;
-    } else if (xml.compare(i, 2, "<!") == 0) {
-      if (!skip_past(">", "declaration")) return false;
-    } else if (xml.compare(i, 2, "</") == 0) {
-      // closing tag: must match the open element
-      size_t e = xml.find('>', i);
-      if (e == std::string::npos) {
-        error = "line " + std::to_string(line) + ": unterminated closing tag";
-        return false;
-      }
-      std::string name = xml.substr(i + 2, e - i - 2);
-      while (!name.empty() && is_space(name.back())) name.pop_back();
-      if (stack.empty() || out[stack.back()].tag != name) {
-        error = "line " + std::to_string(line) + ": unexpected </" + name + ">";
-        if (!stack.empty())
-          error += " while <" + out[stack.back()].tag + "> of line " + std::to_string(out[stack.back()].line) +
-                   " is open";
-        return false;
-      }
-      stack.pop_back();
-      advance(e + 1);
-    } else {
-      // start tag: name, attributes, then '>' or '/>'
-      XmlElement el;
-      el.line = line;
-      el.parent = stack.empty() ? -1 : stack.back();
-      el.depth = static_cast<int>(stack.size());
-      size_t p = i + 1;
-      while (p < n && is_name_char(xml[p])) ++p;
-      el.tag = xml.substr(i + 1, p - i - 1);
-      if (el.tag.empty()) {
-        error = "line " + std::to_string(line) + ": '<' without an element name";
-        return false;
-      }
-      bool closed = false, ended = false;
-      while (p < n) {
-        while (p < n && is_space(xml[p])) ++p;
-        if (p >= n) break;
-        if (xml[p] == '>') {
-          ended = true;
-          ++p;
-          break;
-        }
-        if (xml.compare(p, 2, "/>") == 0) {
-          ended = closed = true;
-          p += 2;
-          break;
-        }
-        size_t a = p;
-        while (p < n && is_name_char(xml[p])) ++p;
-        std::string aname = xml.substr(a, p - a);
-        while (p < n && is_space(xml[p])) ++p;
-        if (aname.empty() || p >= n || xml[p] != '=') break;
-        ++p;
-        while (p < n && is_space(xml[p])) ++p;
-        if (p >= n || (xml[p] != '"' && xml[p] != '\'')) break;
-        char q = xml[p++];
-        size_t e = xml.find(q, p);
-        if (e == std::string::npos) break;
-        el.attrs.emplace_back(aname, decode_entities(xml.substr(p, e - p)));
-        p = e + 1;
-      }
-      if (!ended) {
-        error = "line " + std::to_string(line) + ": malformed start tag <" + el.tag + ">";
-        return false;
-      }
-      if (el.depth == 0 && !out.empty() && stack.empty()) {
-        error = "line " + std::to_string(line) + ": a second document element <" + el.tag + ">";
-        return false;
-      }
-      out.push_back(std::move(el));
-      if (!closed) stack.push_back(static_cast<int>(out.size()) - 1);
-      advance(p);
-    }
+  std::vector<int> open;  // the elements open at the cursor, innermost last
+  Cursor c{xml, error};
+  while (c.i < xml.size()) {
+    bool ok = true;
+    if (xml[c.i] != '<') c.advance(c.i + 1);
+    else if (xml.compare(c.i, 4, "<!--") == 0) ok = c.skip_past("-->", "comment");
+    else if (xml.compare(c.i, 9, "<![CDATA[") == 0) ok = c.skip_past("]]>", "CDATA section");
+    else if (xml.compare(c.i, 2, "<?") == 0) ok = c.skip_past("?>", "processing instruction");
+    else if (xml.compare(c.i, 2, "<!") == 0) ok = c.skip_past(">", "declaration");
+    else if (xml.compare(c.i, 2, "</") == 0) ok = closing_tag(c, out, open);
+    else ok = start_tag(c, out, open);
+    if (!ok) return false;
   }
-  if (!stack.empty()) {
-    error = "element <" + out[stack.back()].tag + "> of line " + std::to_string(out[stack.back()].line) +
+  if (!open.empty()) {
+    error = "element <" + out[open.back()].tag + "> of line " + std::to_string(out[open.back()].line) +
             " is never closed";
     return false;
   }
