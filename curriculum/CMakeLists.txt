@@ -3,3 +3,4 @@
 file(GLOB HERD_CURRICULUM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(herd_curriculum STATIC ${HERD_CURRICULUM_SOURCES})
 target_include_directories(herd_curriculum PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(herd_curriculum PUBLIC herd_base)
