@@ -19,7 +19,7 @@ add_test(NAME include_rule COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -
 # every tests/<module>/**/<name>_test.cpp is one executable, named <module>_<path>_<name>;
 # tests may use every module (and MuJoCo, the reference)
 set(HERD_TEST_LIBS mujoco::mujoco nlohmann_json::nlohmann_json fmt::fmt yaml-cpp PNG::PNG herd_eigen)
-foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_tools_support)
+foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_runner herd_tools_support)
   if(TARGET ${lib})
     list(APPEND HERD_TEST_LIBS ${lib})
   endif()
@@ -37,6 +37,6 @@ foreach(module sim robot terrain curriculum rl tools)
   endforeach()
 endforeach()
 
-# the checker must reject a tree with a planted violation
-add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake)
-set_tests_properties(include_rule_detects PROPERTIES WILL_FAIL TRUE)
+# the checker must name every planted violation of a fixture tree and accept its allowed includes
+add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule
+         -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule_detects.cmake)

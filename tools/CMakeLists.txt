@@ -1,16 +1,16 @@
-# tools: the herd CLI, the one place that wires the modules together
+# tools: the herd CLI (flags in, library calls out), the benchmarks and their MuJoCo scenes
 
-# tools/support/*.cpp: code shared by the CLI, the benchmarks and the tests (MuJoCo scenes, runners)
+# tools/support/*.cpp: code shared by the CLI, the benchmarks and the tests (MuJoCo scenes, the bench)
 file(GLOB HERD_TOOLS_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(herd_tools_support STATIC ${HERD_TOOLS_SUPPORT} ${CMAKE_CURRENT_SOURCE_DIR}/command.h)
 set_target_properties(herd_tools_support PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(herd_tools_support PUBLIC ${CMAKE_SOURCE_DIR})
-foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl)
+foreach(lib herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_runner)
   if(TARGET ${lib})
     target_link_libraries(herd_tools_support PUBLIC ${lib})
   endif()
 endforeach()
-target_link_libraries(herd_tools_support PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt yaml-cpp
+target_link_libraries(herd_tools_support PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       PNG::PNG mujoco::mujoco Threads::Threads)
 
 file(GLOB HERD_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -27,6 +27,3 @@ foreach(src ${HERD_BENCH_SOURCES})
   target_include_directories(herd_bench_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(herd_bench_${stem} PRIVATE herd_tools_support benchmark::benchmark)
 endforeach()
-
-# tools/support/config.cpp finds the named task configs (rl/tasks/*.yaml) under the source tree
-target_compile_definitions(herd_tools_support PRIVATE HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,6 +1,6 @@
 // herd eval: every task of a run's task space (or a list of them), `--episodes` full episodes each with
 // the mean action; per task EPTE-SP of v_x and w_z, survival, mean alive steps, mean reward and success
-// (tools/support/evaluate.h); the success rate over the evaluated tasks. Writes model_<it>_eval.csv and
+// (rl/runner/evaluate.h); the success rate over the evaluated tasks. Writes model_<it>_eval.csv and
 // model_<it>_eval.json into the run folder.
 #include <iostream>
 #include <memory>
@@ -8,9 +8,9 @@
 
 #include "curriculum/task_space.h"
 #include "tools/command.h"
-#include "tools/support/config.h"
-#include "tools/support/evaluate.h"
-#include "tools/support/train_loop.h"
+#include "rl/runner/config.h"
+#include "rl/runner/evaluate.h"
+#include "rl/runner/train_loop.h"
 
 namespace {
 
@@ -21,16 +21,16 @@ struct Options {
 };
 
 void run(const Options& o) {
-  const std::string dir = tools::find_run(o.logs, o.experiment, o.load_run);
-  const std::string ckpt = tools::find_checkpoint(dir, o.checkpoint);
-  const curriculum::TaskSpace space(tools::task_space_config(tools::load_run_config(dir).tasks));
-  tools::EvalOptions eo;
+  const std::string dir = rl::find_run(o.logs, o.experiment, o.load_run);
+  const std::string ckpt = rl::find_checkpoint(dir, o.checkpoint);
+  const curriculum::TaskSpace space(rl::task_space_config(rl::load_run_config(dir).tasks));
+  rl::EvalOptions eo;
   eo.episodes = o.episodes;
   eo.seed = o.seed;
-  eo.tasks = tools::parse_task_list(o.tasks, space.num_tasks());
+  eo.tasks = rl::parse_task_list(o.tasks, space.num_tasks());
   eo.max_envs = o.num_envs;
   eo.out = &std::cout;
-  tools::evaluate_run(dir, ckpt, eo);
+  rl::evaluate_run(dir, ckpt, eo);
 }
 
 const bool registered = tools::register_command("eval", "per-task EPTE-SP, survival and success of a trained policy", [](CLI::App& sub) {

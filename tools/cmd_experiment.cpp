@@ -1,5 +1,5 @@
 // herd experiment: a grid of curriculum methods x seeds of one task, trained one run after another,
-// every run evaluated, then the paper's figures (tools/support/experiment.h, tools/plot_experiment.py).
+// every run evaluated, then the paper's figures (rl/runner/experiment.h, tools/plot_experiment.py).
 //   herd experiment --task exp_a_flat --methods lp,alp,plr,lrpc,sc,uniform --seeds 3
 //                   [--max_iterations K --num_envs N --name NAME --dir FOLDER ...] [key.path=value ...]
 #include <iostream>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "curriculum/strategy.h"
+#include "rl/runner/experiment.h"
 #include "tools/command.h"
-#include "tools/support/experiment.h"
 
 namespace {
 
@@ -31,7 +31,7 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 void run(const Options& o) {
-  tools::ExperimentOptions eo;
+  rl::ExperimentOptions eo;
   eo.task = o.task;
   eo.config = o.config;
   eo.methods = split(o.methods);
@@ -58,7 +58,7 @@ void run(const Options& o) {
   eo.plot = !o.no_plot;
   eo.verbose = o.verbose;
   eo.out = &std::cout;
-  tools::run_experiment(eo);
+  rl::run_experiment(eo);
 }
 
 const bool registered = tools::register_command(

@@ -12,7 +12,7 @@
 
 #include "robot/anymal_d.h"
 #include "tools/command.h"
-#include "tools/support/train_loop.h"
+#include "rl/runner/train_loop.h"
 
 namespace {
 
@@ -47,18 +47,18 @@ void run(const Options& o) {
   const std::array<double, 3> cmd = parse_command(o.command);
   if (o.num_envs < 1) throw std::invalid_argument("--num_envs must be >= 1");
   if (!(o.seconds > 0)) throw std::invalid_argument("--seconds must be > 0");
-  const std::string dir = tools::find_run(o.logs, o.experiment, o.load_run);
-  const std::string ckpt = tools::find_checkpoint(dir, o.checkpoint);
-  tools::TrainConfig cfg = tools::load_run_config(dir);
+  const std::string dir = rl::find_run(o.logs, o.experiment, o.load_run);
+  const std::string ckpt = rl::find_checkpoint(dir, o.checkpoint);
+  rl::TrainConfig cfg = rl::load_run_config(dir);
   cfg.env.noise.enabled = false;
   cfg.env.randomization.push = false;
   const terrain::TerrainKey key =
       terrain::normalize({terrain::parse_terrain_type(cfg.tasks.terrain.front()), cfg.tasks.terrain_level});
-  tools::FixedCommandSource source(cmd, key);
+  rl::FixedCommandSource source(cmd, key);
   const terrain::TerrainSet terrain(terrain::LayoutParams{}, {key}, cfg.seed);
   const sim::Model model = robot::load_anymal_d();
   rl::Locomotion env(cfg.env, model, terrain, o.num_envs, o.seed, source, cfg.num_threads);
-  auto ppo = tools::load_policy(cfg, o.num_envs, env.num_obs(), ckpt);
+  auto ppo = rl::load_policy(cfg, o.num_envs, env.num_obs(), ckpt);
   std::printf("policy %s, %d envs, command vx %.2f vy %.2f wz %.2f\n", ckpt.c_str(), o.num_envs, cmd[0], cmd[1], cmd[2]);
   std::printf("%6s %8s %8s %8s %8s %8s %8s %7s %6s\n", "t [s]", "vx", "vy", "wz", "|e_vxy|", "|e_wz|", "height", "falls", "alive");
   env.reset();

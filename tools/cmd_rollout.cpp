@@ -1,5 +1,5 @@
 // herd rollout: N robots dropped at the stand pose on one terrain, stepped by Herd's physics step
-// (tools/support/rollout.h, the code path training uses), one JSON line of aggregates per policy step.
+// (rl/runner/rollout.h, the code path training uses), one JSON line of aggregates per policy step.
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
 #include "terrain/layout.h"
 #include "tools/command.h"
-#include "tools/support/rollout.h"
 
 namespace {
 
@@ -27,13 +27,13 @@ struct Options {
 };
 
 void run(const Options& o) {
-  tools::RolloutConfig c;
-  for (const std::string& kv : o.overrides) tools::apply_override(c, kv);
-  tools::RolloutRun r;
+  rl::RolloutConfig c;
+  for (const std::string& kv : o.overrides) rl::apply_override(c, kv);
+  rl::RolloutRun r;
   r.key = terrain::normalize({terrain::parse_terrain_type(o.terrain), o.level});
   r.envs = o.envs;
   r.seconds = o.seconds;
-  r.action = tools::parse_rollout_action(o.action);
+  r.action = rl::parse_rollout_action(o.action);
   r.seed = o.seed;
   if (o.envs < 1) throw std::invalid_argument("--envs " + std::to_string(o.envs) + " must be >= 1");
   if (!(o.seconds > 0.0) || o.seconds > 1e6)
@@ -42,7 +42,7 @@ void run(const Options& o) {
     throw std::invalid_argument("--env " + std::to_string(o.env) + " is not in [0, " + std::to_string(o.envs) + ")");
   const sim::Model m = robot::load_anymal_d();
   const terrain::TerrainSet set(terrain::LayoutParams{}, {r.key}, o.seed);
-  tools::run_rollout(m, c, set, r, [&](const tools::StepStats& s, const tools::RolloutEnvs& envs) {
+  rl::run_rollout(m, c, set, r, [&](const rl::StepStats& s, const rl::RolloutEnvs& envs) {
     nlohmann::json j;
     j["t"] = s.t;
     j["base_z_mean"] = s.base_z_mean;

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "rl/runner/config.h"
+#include "rl/runner/train_loop.h"
 #include "tools/command.h"
-#include "tools/support/config.h"
-#include "tools/support/train_loop.h"
 
 namespace {
 
@@ -28,9 +28,9 @@ void run(const Options& o) {
   if (o.max_iterations >= 0) ov.push_back("max_iterations=" + std::to_string(o.max_iterations));
   if (o.seed >= 0) ov.push_back("seed=" + std::to_string(o.seed));
   if (!o.run_name.empty()) ov.push_back("run_name=" + o.run_name);
-  const std::string file = o.task.empty() ? o.config : tools::task_config_path(o.task);
-  tools::TrainOptions opt;
-  opt.cfg = tools::load_train_config(file, ov);
+  const std::string file = o.task.empty() ? o.config : rl::task_config_path(o.task);
+  rl::TrainOptions opt;
+  opt.cfg = rl::load_train_config(file, ov);
   opt.logs_root = o.logs;
   opt.resume = o.resume;
   opt.load_run = o.load_run;
@@ -38,7 +38,7 @@ void run(const Options& o) {
   opt.out = o.quiet ? nullptr : &std::cout;
   if (!o.resume && (!o.load_run.empty() || o.checkpoint >= 0))
     throw std::invalid_argument("--load_run and --checkpoint need --resume");
-  const std::string dir = tools::train(opt);
+  const std::string dir = rl::train(opt);
   std::cout << "run folder: " << dir << "\n";
 }
 

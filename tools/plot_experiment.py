@@ -4,7 +4,7 @@
     /usr/bin/python3 tools/plot_experiment.py logs/exp_a_flat/<name>
 
 Reads experiment.json (methods, seeds, runs, task names), each run's curriculum.csv and stages.csv
-(written per curriculum stage by the training loop, tools/support/stage_log.h) and its last
+(written per curriculum stage by the training loop, rl/runner/stage_log.h) and its last
 model_<it>_eval.csv (herd eval). Draws, with Debian's python3-matplotlib:
   reward_per_task.png     per-task episodic reward vs iteration: mean over seeds, min-max band
   sampling_heatmap.png    task-sampling distribution (task x iteration), one panel per method, seed mean

@@ -1,5 +1,5 @@
 // Robustness of Herd's step on the paper's terrains (issue 3, Validation): random actions at level 3,
-// robots on their backs, robots spawned half inside a stair. Everything through tools::RolloutEnvs
+// robots on their backs, robots spawned half inside a stair. Everything through rl::RolloutEnvs
 // (sim::step in float, the code path of `herd rollout` and training).
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 #include <string>
 #include <thread>
 
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 #include "sim/kinematics.h"
 #include "terrain/layout.h"
-#include "tools/support/rollout.h"
 
 namespace {
 
@@ -100,13 +100,13 @@ struct RandomRun {
 
 RandomRun random_half(terrain::TerrainKey key, std::uint64_t seed) {
   const sim::Heightfield& hf = terrains().field(key);
-  tools::RolloutEnvs envs(anymal(), tools::RolloutConfig{}, hf, envs_per_half());
+  rl::RolloutEnvs envs(anymal(), rl::RolloutConfig{}, hf, envs_per_half());
   std::mt19937_64 rng(seed);
   envs.reset_all(terrains(), key, rng);
   std::vector<float> a(std::size_t(envs.size()) * anymal().njnt);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   RandomRun r;
-  tools::StepStats st;
+  rl::StepStats st;
   for (int k = 0; k < 250; ++k) {
     for (float& x : a) x = u(rng);
     st = envs.policy_step(a.data());
@@ -165,7 +165,7 @@ TEST(Robustness, OnItsBack) {
   for (auto type : {terrain::TerrainType::Flat, terrain::TerrainType::Rough}) {
     const terrain::TerrainKey key = terrain::normalize({type, 3});
     const sim::Heightfield& hf = terrains().field(key);
-    tools::RolloutEnvs envs(anymal(), tools::RolloutConfig{}, hf, 10);
+    rl::RolloutEnvs envs(anymal(), rl::RolloutConfig{}, hf, 10);
     std::mt19937_64 rng(2);
     const double back[4] = {0.0, 1.0, 0.0, 0.0};
     for (int e = 0; e < envs.size(); ++e) {
@@ -174,7 +174,7 @@ TEST(Robustness, OnItsBack) {
     }
     std::vector<float> a(std::size_t(envs.size()) * anymal().njnt);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    tools::StepStats st;
+    rl::StepStats st;
     for (int k = 0; k < 100; ++k) {
       for (float& x : a) x = u(rng);
       st = envs.policy_step(a.data());
@@ -195,13 +195,13 @@ TEST(Robustness, OnItsBack) {
 TEST(Robustness, HalfInsideAStair) {
   const terrain::TerrainKey key{terrain::TerrainType::StairsUp, 3};
   const sim::Heightfield& hf = terrains().field(key);
-  tools::RolloutEnvs envs(anymal(), tools::RolloutConfig{}, hf, 50);
+  rl::RolloutEnvs envs(anymal(), rl::RolloutConfig{}, hf, 50);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> dx(1.3, 1.7), dy(-1.0, 1.0), dz(0.45, 0.6);
   for (int e = 0; e < envs.size(); ++e) envs.reset(e, dx(rng), dy(rng), dz(rng));
   const std::vector<float> zero(std::size_t(envs.size()) * anymal().njnt, 0.0f);
   double vmax = 0.0;
-  tools::StepStats st;
+  rl::StepStats st;
   for (int k = 0; k < 100; ++k) {
     st = envs.policy_step(zero.data());
     ASSERT_EQ(st.nan_count, 0) << "policy step " << k;

@@ -1,6 +1,6 @@
 // Herd's step against MuJoCo 2.2.2 (issue 3, Validation): ANYmal D dropped from 0.6 m and held at the
 // default pose by the DC motor, same model, same terrain (the field exported as a MuJoCo hfield), same
-// gains, friction 1. Herd: tools::RolloutEnvs (sim::step in float, the path training uses); MuJoCo:
+// gains, friction 1. Herd: rl::RolloutEnvs (sim::step in float, the path training uses); MuJoCo:
 // tools::MujocoScene with MuJoCo's default soft contacts.
 #include <gtest/gtest.h>
 
@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <random>
 
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 #include "sim/kinematics.h"
 #include "terrain/generators.h"
 #include "tools/support/mujoco_scene.h"
-#include "tools/support/rollout.h"
 
 namespace {
 
@@ -62,10 +62,10 @@ double sink_of(const sim::Heightfield& hf, const std::vector<double>& p) {
 }
 
 Drop herd_drop(const sim::Heightfield& f, Spot s, double kp, double kd) {
-  tools::RolloutConfig c;
+  rl::RolloutConfig c;
   c.kp = kp;
   c.kd = kd;
-  tools::RolloutEnvs envs(anymal(), c, f, 1);
+  rl::RolloutEnvs envs(anymal(), c, f, 1);
   const double g = ground_under(f, s);
   envs.reset(0, s.x, s.y, g + 0.6);
   const std::vector<float> zero(anymal().njnt, 0.0f);

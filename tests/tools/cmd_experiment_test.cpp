@@ -12,7 +12,7 @@
 #include <fstream>
 #include <string>
 
-#include "tools/support/experiment.h"
+#include "rl/runner/experiment.h"
 #include "tests/support/herd_run.h"
 
 namespace fs = std::filesystem;
@@ -71,7 +71,7 @@ TEST(CmdExperiment, TinyGridEndToEnd) {
   }
   EXPECT_EQ(method_rows, 2);
   // the figures
-  if (tools::find_plot_python().empty()) {
+  if (rl::find_plot_python().empty()) {
     EXPECT_NE(r.out.find("figures not drawn"), std::string::npos) << r.out;
     GTEST_SKIP() << "no python3 with matplotlib: the figures were not drawn (apt-get install python3-matplotlib)";
   }
@@ -105,7 +105,7 @@ TEST(CmdExperiment, TinyGridEndToEnd) {
 
 // a run shorter than one curriculum stage has no per-task rewards: the reward panels say so
 TEST(CmdExperiment, FiguresWithoutDataSaySo) {
-  if (tools::find_plot_python().empty()) GTEST_SKIP() << "no python3 with matplotlib (apt-get install python3-matplotlib)";
+  if (rl::find_plot_python().empty()) GTEST_SKIP() << "no python3 with matplotlib (apt-get install python3-matplotlib)";
   const std::string logs = testing::TempDir() + "/herd_cmd_experiment_empty";
   fs::remove_all(logs);
   const Result r = run("experiment --task exp_a_flat --methods lp --seeds 1 --name g --logs " + logs +

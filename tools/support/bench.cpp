@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
-#include "tools/support/rollout.h"
 
 namespace tools {
 
@@ -152,7 +152,7 @@ BenchWorkload make_bench_workload(const sim::Model& m, BenchScene scene, const B
       s.x = u(rng);
       s.y = u(rng);
     }
-    s.z = footprint_ground(w.field, s.x, s.y);
+    s.z = rl::footprint_ground(w.field, s.x, s.y);
     w.spawns.push_back(s);
   }
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
-#include "tools/support/rollout.h"
 
 namespace {
 
@@ -119,7 +119,7 @@ TEST(Bench, WorkloadIsSharedDeterministicAndOnTheGround) {
   for (const terrain::Spawn& s : a.spawns) {
     EXPECT_LE(std::abs(s.x), 8.0);  // rough: the training's 16 m square
     EXPECT_LE(std::abs(s.y), 8.0);
-    EXPECT_EQ(s.z, tools::footprint_ground(a.field, s.x, s.y));
+    EXPECT_EQ(s.z, rl::footprint_ground(a.field, s.x, s.y));
   }
   // fewer envs than prototypes: one prototype per env
   EXPECT_EQ(tools::make_bench_workload(anymal(), tools::BenchScene::Flat, o, 3).spawns.size(), 3u);

@@ -5,14 +5,14 @@
 #include <fstream>
 #include <string>
 
+#include "rl/runner/config.h"
 #include "terrain/generators.h"
-#include "tools/support/config.h"
 
 namespace {
 
 std::string error_of(const std::string& yaml, const std::vector<std::string>& ov = {}) {
   try {
-    tools::parse_train_config(yaml, "my.yaml", ov);
+    rl::parse_train_config(yaml, "my.yaml", ov);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -20,7 +20,7 @@ std::string error_of(const std::string& yaml, const std::vector<std::string>& ov
 }
 
 TEST(Config, FlatTaskIsExperimentA) {
-  const tools::TrainConfig c = tools::load_train_config(tools::task_config_path("flat"));
+  const rl::TrainConfig c = rl::load_train_config(rl::task_config_path("flat"));
   EXPECT_EQ(c.experiment_name, "flat");
   EXPECT_EQ(c.num_envs, 4096);
   EXPECT_EQ(c.max_iterations, 300);
@@ -28,7 +28,7 @@ TEST(Config, FlatTaskIsExperimentA) {
   EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{128, 128, 128}));
   EXPECT_EQ(c.ppo.critic_hidden, (std::vector<int>{128, 128, 128}));
   EXPECT_EQ(c.curriculum.strategy, "uniform");
-  const curriculum::TaskSpace space(tools::task_space_config(c.tasks));
+  const curriculum::TaskSpace space(rl::task_space_config(c.tasks));
   ASSERT_EQ(space.num_tasks(), 8);
   ASSERT_EQ(space.num_dims(), 1);
   EXPECT_EQ(space.dim(0).name, "vx");
@@ -38,7 +38,7 @@ TEST(Config, FlatTaskIsExperimentA) {
 
 TEST(Config, UnknownTaskListsTheTasks) {
   try {
-    tools::task_config_path("no_such_task");
+    rl::task_config_path("no_such_task");
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
@@ -48,7 +48,7 @@ TEST(Config, UnknownTaskListsTheTasks) {
 }
 
 TEST(Config, DefaultsWhenKeysAreMissing) {
-  const tools::TrainConfig c = tools::parse_train_config("num_envs: 8\n", "my.yaml");
+  const rl::TrainConfig c = rl::parse_train_config("num_envs: 8\n", "my.yaml");
   EXPECT_EQ(c.num_envs, 8);
   EXPECT_DOUBLE_EQ(c.env.rewards.feet_air_time, 2.0);
   EXPECT_EQ(c.ppo.num_steps_per_env, 24);
@@ -64,7 +64,7 @@ TEST(Config, UnknownKeyNamesTheKeyAndTheFile) {
   const std::string path = testing::TempDir() + "/herd_config_unknown.yaml";
   std::ofstream(path) << "ppo:\n  gamma: 0.9\n  gama: 0.9\n";
   try {
-    tools::load_train_config(path);
+    rl::load_train_config(path);
     FAIL();
   } catch (const std::invalid_argument& e) {
     m = e.what();
@@ -95,7 +95,7 @@ TEST(Config, BadValueNamesTheValueAndKey) {
 }
 
 TEST(Config, DottedOverrides) {
-  const tools::TrainConfig c = tools::parse_train_config(
+  const rl::TrainConfig c = rl::parse_train_config(
       "num_envs: 8\n", "my.yaml",
       {"num_envs=16", "env.rewards.lin_vel_z_l2=2.5", "ppo.actor_hidden=[64, 32]", "env.noise.enabled=false"});
   EXPECT_EQ(c.num_envs, 16);
@@ -113,12 +113,12 @@ TEST(Config, DottedOverrides) {
 }
 
 TEST(Config, YamlRoundTrip) {
-  tools::TrainConfig c = tools::parse_train_config("", "my.yaml",
-                                                   {"env.rewards.undesired_contacts=0.1", "ppo.learning_rate=0.000123456789",
-                                                    "run_name=abc", "curriculum.strategy=lp"});
-  const std::string y = tools::to_yaml(c);
-  const tools::TrainConfig d = tools::parse_train_config(y, "resolved.yaml");
-  EXPECT_EQ(tools::to_yaml(d), y);
+  rl::TrainConfig c = rl::parse_train_config("", "my.yaml",
+                                             {"env.rewards.undesired_contacts=0.1", "ppo.learning_rate=0.000123456789",
+                                              "run_name=abc", "curriculum.strategy=lp"});
+  const std::string y = rl::to_yaml(c);
+  const rl::TrainConfig d = rl::parse_train_config(y, "resolved.yaml");
+  EXPECT_EQ(rl::to_yaml(d), y);
   EXPECT_DOUBLE_EQ(d.ppo.learning_rate, 0.000123456789);
   EXPECT_EQ(d.run_name, "abc");
   EXPECT_EQ(d.curriculum.strategy, "lp");
@@ -126,38 +126,38 @@ TEST(Config, YamlRoundTrip) {
 
 // the experiment tasks of SPEC §5 and the curriculum method as a config value
 TEST(Config, ExperimentTasksAreSpec5) {
-  const tools::TrainConfig a = tools::load_train_config(tools::task_config_path("exp_a_flat"));
+  const rl::TrainConfig a = rl::load_train_config(rl::task_config_path("exp_a_flat"));
   EXPECT_EQ(a.experiment_name, "exp_a_flat");
   EXPECT_EQ(a.curriculum.strategy, "lp");
-  EXPECT_EQ(curriculum::TaskSpace(tools::task_space_config(a.tasks)).num_tasks(), 8);
-  const tools::TrainConfig b = tools::load_train_config(tools::task_config_path("exp_b_terrains"));
-  const curriculum::TaskSpace sb(tools::task_space_config(b.tasks));
+  EXPECT_EQ(curriculum::TaskSpace(rl::task_space_config(a.tasks)).num_tasks(), 8);
+  const rl::TrainConfig b = rl::load_train_config(rl::task_config_path("exp_b_terrains"));
+  const curriculum::TaskSpace sb(rl::task_space_config(b.tasks));
   ASSERT_EQ(sb.num_tasks(), 6);
   EXPECT_TRUE(b.env.height_scan);
   EXPECT_EQ(sb.task_name(0), "vx[0.0,1.0] vy[0.0,1.0] wz[0.0,1.0] stairs_down");
-  EXPECT_EQ(tools::task_terrain(b.tasks, sb, 5).type, terrain::TerrainType::Flat);
-  EXPECT_EQ(tools::task_terrain(b.tasks, sb, 1).level, 2);
-  const tools::TrainConfig c = tools::load_train_config(tools::task_config_path("exp_c_scaled"));
-  const curriculum::TaskSpace sc(tools::task_space_config(c.tasks));
+  EXPECT_EQ(rl::task_terrain(b.tasks, sb, 5).type, terrain::TerrainType::Flat);
+  EXPECT_EQ(rl::task_terrain(b.tasks, sb, 1).level, 2);
+  const rl::TrainConfig c = rl::load_train_config(rl::task_config_path("exp_c_scaled"));
+  const curriculum::TaskSpace sc(rl::task_space_config(c.tasks));
   ASSERT_EQ(sc.num_tasks(), 600);
   EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{512, 256, 128}));
   // id = (((vx * 1 + vy) * 6 + wz) * 5 + terrain) * 4 + level
   const int id = (((3 * 1 + 0) * 6 + 5) * 5 + 1) * 4 + 2;
   EXPECT_EQ(sc.task_name(id), "vx[1.5,2.0] vy[0.0,0.5] wz[2.5,3.0] stairs_up L2");
-  const terrain::TerrainKey k = tools::task_terrain(c.tasks, sc, id);
+  const terrain::TerrainKey k = rl::task_terrain(c.tasks, sc, id);
   EXPECT_EQ(k.type, terrain::TerrainType::StairsUp);
   EXPECT_EQ(k.level, 2);
-  EXPECT_EQ(tools::task_terrain_keys(c.tasks).size(), 20u);
+  EXPECT_EQ(rl::task_terrain_keys(c.tasks).size(), 20u);
 }
 
 TEST(Config, CurriculumMethodKeyAndItsOldName) {
-  EXPECT_EQ(tools::parse_train_config("curriculum:\n  method: alp\n", "my.yaml").curriculum.strategy, "alp");
-  EXPECT_EQ(tools::parse_train_config("", "my.yaml", {"curriculum.method=plr"}).curriculum.strategy, "plr");
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: alp\n", "my.yaml").curriculum.strategy, "alp");
+  EXPECT_EQ(rl::parse_train_config("", "my.yaml", {"curriculum.method=plr"}).curriculum.strategy, "plr");
   // the old key is read as the new one; an override of either wins over the file
-  EXPECT_EQ(tools::parse_train_config("curriculum:\n  strategy: lrpc\n", "my.yaml").curriculum.strategy, "lrpc");
-  EXPECT_EQ(tools::parse_train_config("curriculum:\n  method: lp\n", "my.yaml", {"curriculum.strategy=sc"}).curriculum.strategy,
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  strategy: lrpc\n", "my.yaml").curriculum.strategy, "lrpc");
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: lp\n", "my.yaml", {"curriculum.strategy=sc"}).curriculum.strategy,
             "sc");
-  EXPECT_EQ(tools::parse_train_config("curriculum:\n  strategy: lp\n", "my.yaml", {"curriculum.method=sc"}).curriculum.strategy,
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  strategy: lp\n", "my.yaml", {"curriculum.method=sc"}).curriculum.strategy,
             "sc");
   std::string m = error_of("curriculum:\n  method: lp\n  strategy: alp\n");
   EXPECT_NE(m.find("disagree"), std::string::npos) << m;
@@ -165,19 +165,19 @@ TEST(Config, CurriculumMethodKeyAndItsOldName) {
   EXPECT_NE(m.find("curriculum.method"), std::string::npos) << m;
   EXPECT_NE(m.find("lp-acrl"), std::string::npos) << m;
   // the resolved config writes the new key
-  const std::string y = tools::to_yaml(tools::parse_train_config("curriculum:\n  strategy: alp\n", "my.yaml"));
+  const std::string y = rl::to_yaml(rl::parse_train_config("curriculum:\n  strategy: alp\n", "my.yaml"));
   EXPECT_NE(y.find("method: \"alp\""), std::string::npos) << y;
   EXPECT_EQ(y.find("strategy"), std::string::npos) << y;
 }
 
 TEST(Config, TerrainLevelsAreADimension) {
-  const tools::TrainConfig c =
-      tools::parse_train_config("tasks:\n  terrain: [rough, slope_up]\n  terrain_levels: [1, 3]\n", "my.yaml");
-  const curriculum::TaskSpace s(tools::task_space_config(c.tasks));
+  const rl::TrainConfig c =
+      rl::parse_train_config("tasks:\n  terrain: [rough, slope_up]\n  terrain_levels: [1, 3]\n", "my.yaml");
+  const curriculum::TaskSpace s(rl::task_space_config(c.tasks));
   ASSERT_EQ(s.num_tasks(), 8 * 2 * 2);
   EXPECT_EQ(s.task_name(3), "vx[0.0,0.5] slope_up L3");
-  EXPECT_EQ(tools::task_terrain(c.tasks, s, 3).level, 3);
-  EXPECT_EQ(tools::task_terrain(c.tasks, s, 0).level, 1);
+  EXPECT_EQ(rl::task_terrain(c.tasks, s, 3).level, 3);
+  EXPECT_EQ(rl::task_terrain(c.tasks, s, 0).level, 1);
   std::string m = error_of("tasks:\n  terrain_levels: [0, 4]\n");
   EXPECT_NE(m.find("tasks.terrain_levels[1]"), std::string::npos) << m;
   m = error_of("tasks:\n  terrain_levels: [2, 2]\n");

@@ -1,5 +1,5 @@
 // PLR's per-episode mean |GAE| over rollouts, and the per-stage training log (rows, success, state).
-#include "tools/support/stage_log.h"
+#include "rl/runner/stage_log.h"
 
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ namespace {
 
 TEST(AbsGaeScores, EpisodeMeansSpanRollouts) {
   // 2 envs, rollouts of 3 steps; env 0 ends an episode at step 1 of rollout 1 and at step 0 of rollout 2
-  tools::AbsGaeScores s(2);
+  rl::AbsGaeScores s(2);
   std::vector<double> mean;
   //                 t0 n0, t0 n1, t1 n0, t1 n1, t2 n0, t2 n1
   const float ret1[] = {1.0f, 0.0f, 2.0f, 0.0f, 0.5f, 0.0f};
@@ -36,10 +36,10 @@ TEST(AbsGaeScores, EpisodeMeansSpanRollouts) {
   // env 1: |0-1|, |0-3|, |0+1| in rollout 1, then |2|, 0, 0 -> 7 / 6
   EXPECT_DOUBLE_EQ(mean[5], 7.0 / 6.0);
   // the state resumes: a copy continues identically, a wrong size is rejected
-  tools::AbsGaeScores c(2);
+  rl::AbsGaeScores c(2);
   c.load_state(s.save_state());
   EXPECT_EQ(c.save_state(), s.save_state());
-  tools::AbsGaeScores wrong(3);
+  rl::AbsGaeScores wrong(3);
   EXPECT_THROW(wrong.load_state(s.save_state()), std::runtime_error);
   const float bad[] = {NAN, 0, 0, 0, 0, 0};
   EXPECT_THROW(s.add_rollout(3, 2, bad, val2, done2, mean), std::invalid_argument);
@@ -75,7 +75,7 @@ std::vector<std::string> lines(const fs::path& p) {
 TEST(StageLog, RowsAndSuccessOfAStage) {
   curriculum::Curriculum cur = two_task_curriculum();
   const int K = 1000;
-  tools::StageLog log(cur.space(), 2, K);
+  rl::StageLog log(cur.space(), 2, K);
   const std::string dir = testing::TempDir() + "/herd_stage_log";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -118,19 +118,19 @@ TEST(StageLog, RowsAndSuccessOfAStage) {
 
 TEST(StageLog, StateRoundTripAndErrors) {
   curriculum::Curriculum cur = two_task_curriculum();
-  tools::StageLog a(cur.space(), 2, 100);
+  rl::StageLog a(cur.space(), 2, 100);
   a.start(0, 1);
   a.start(1, 0);
   for (int k = 0; k < 7; ++k) a.step(0, trace(1, 0.7, 0.6, false, false), 0.1);
   for (int k = 0; k < 5; ++k) a.step(1, trace(0, 0.2, 0.1, k == 4, false), 0.1);
-  tools::StageLog b(cur.space(), 2, 100);
+  rl::StageLog b(cur.space(), 2, 100);
   b.load_state(a.save_state());
   EXPECT_EQ(b.save_state(), a.save_state());
   // both continue alike
   a.step(0, trace(1, 0.7, 0.0, true, true), 0.1);
   b.step(0, trace(1, 0.7, 0.0, true, true), 0.1);
   EXPECT_EQ(b.save_state(), a.save_state());
-  tools::StageLog other(cur.space(), 3, 100);
+  rl::StageLog other(cur.space(), 3, 100);
   EXPECT_THROW(other.load_state(a.save_state()), std::runtime_error);
   std::string cut = a.save_state();
   cut.resize(cut.size() - 3);

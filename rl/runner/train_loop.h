@@ -22,10 +22,10 @@
 #include "rl/ppo/ppo.h"
 #include "sim/model.h"
 #include "terrain/layout.h"
-#include "tools/support/config.h"
-#include "tools/support/stage_log.h"
+#include "rl/runner/config.h"
+#include "rl/runner/stage_log.h"
 
-namespace tools {
+namespace rl {
 
 // the task source behind the env: a curriculum's task ids and command intervals; a task's terrain
 class CurriculumTaskSource : public rl::TaskSource {
@@ -143,4 +143,4 @@ class EvalTaskSource : public rl::TaskSource {
 // rsl_rl's tag names of a metrics row, in the CSV column order
 std::vector<std::string> metric_tags();
 
-}  // namespace tools
+}  // namespace rl

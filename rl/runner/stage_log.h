@@ -33,7 +33,7 @@
 #include "curriculum/metrics.h"
 #include "rl/locomotion.h"
 
-namespace tools {
+namespace rl {
 
 class AbsGaeScores {
  public:
@@ -89,4 +89,4 @@ class StageLog {
   std::ofstream tasks_csv_, stages_csv_;
 };
 
-}  // namespace tools
+}  // namespace rl

@@ -1,6 +1,6 @@
 // Evaluation: the task list parser, the CSV schema of every task space, and an eval of a tiny run
 // whose CSV and JSON follow the schema with values in range.
-#include "tools/support/evaluate.h"
+#include "rl/runner/evaluate.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/support/config.h"
-#include "tools/support/train_loop.h"
+#include "rl/runner/config.h"
+#include "rl/runner/train_loop.h"
 
 namespace fs = std::filesystem;
 
@@ -32,22 +32,22 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 TEST(Evaluate, TaskList) {
-  EXPECT_EQ(tools::parse_task_list("all", 3), (std::vector<int>{0, 1, 2}));
-  EXPECT_EQ(tools::parse_task_list("4,0-2", 8), (std::vector<int>{4, 0, 1, 2}));
+  EXPECT_EQ(rl::parse_task_list("all", 3), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(rl::parse_task_list("4,0-2", 8), (std::vector<int>{4, 0, 1, 2}));
   for (const char* bad : {"8", "1,1", "x", "3-1", "", "1,", "-2"}) {
-    EXPECT_THROW(tools::parse_task_list(bad, 8), std::invalid_argument) << bad;
+    EXPECT_THROW(rl::parse_task_list(bad, 8), std::invalid_argument) << bad;
   }
   try {
-    tools::parse_task_list("2,9", 8);
+    rl::parse_task_list("2,9", 8);
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("task 9 outside 0..7"), std::string::npos) << e.what();
   }
 }
 
 TEST(Evaluate, CsvHeaderOfExperimentC) {
-  const tools::TrainConfig c = tools::load_train_config(tools::task_config_path("exp_c_scaled"));
-  const curriculum::TaskSpace s(tools::task_space_config(c.tasks));
-  const std::vector<std::string> h = tools::eval_csv_header(s);
+  const rl::TrainConfig c = rl::load_train_config(rl::task_config_path("exp_c_scaled"));
+  const curriculum::TaskSpace s(rl::task_space_config(c.tasks));
+  const std::vector<std::string> h = rl::eval_csv_header(s);
   const std::vector<std::string> want = {"task", "name", "vx_lo", "vx_hi", "vy_lo", "vy_hi", "wz_lo", "wz_hi", "terrain", "level",
                                          "episodes", "epte_sp_vx", "epte_sp_wz", "survival", "mean_alive_steps", "mean_reward",
                                          "episode_success_rate", "success"};
@@ -57,18 +57,18 @@ TEST(Evaluate, CsvHeaderOfExperimentC) {
 TEST(Evaluate, TinyRunCsvAndJson) {
   const std::string logs = testing::TempDir() + "/herd_evaluate_logs";
   fs::remove_all(logs);
-  tools::TrainOptions opt;
-  opt.cfg = tools::parse_train_config("", "tiny",
-                                      {"num_envs=4", "num_threads=1", "max_iterations=1", "env.episode_length_s=0.2",
-                                       "ppo.num_steps_per_env=4", "ppo.num_mini_batches=1", "ppo.num_learning_epochs=1",
-                                       "ppo.actor_hidden=[8]", "ppo.critic_hidden=[8]", "tasks.vx.cells=4"});
+  rl::TrainOptions opt;
+  opt.cfg = rl::parse_train_config("", "tiny",
+                                   {"num_envs=4", "num_threads=1", "max_iterations=1", "env.episode_length_s=0.2",
+                                    "ppo.num_steps_per_env=4", "ppo.num_mini_batches=1", "ppo.num_learning_epochs=1",
+                                    "ppo.actor_hidden=[8]", "ppo.critic_hidden=[8]", "tasks.vx.cells=4"});
   opt.logs_root = logs;
-  const std::string dir = tools::train(opt);
-  tools::EvalOptions eo;
+  const std::string dir = rl::train(opt);
+  rl::EvalOptions eo;
   eo.episodes = 2;
   eo.tasks = {3, 1};
   eo.max_envs = 2;  // one task per chunk
-  const tools::EvalReport r = tools::evaluate_run(dir, tools::find_checkpoint(dir, -1), eo);
+  const rl::EvalReport r = rl::evaluate_run(dir, rl::find_checkpoint(dir, -1), eo);
   ASSERT_EQ(r.metrics.size(), 2u);
   std::ifstream csv(r.csv_path);
   std::string line;

@@ -1,5 +1,5 @@
 // The training loop of `herd train`: rsl_rl's OnPolicyRunner over Herd's task, PPO and curriculum.
-#include "tools/support/train_loop.h"
+#include "rl/runner/train_loop.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,7 +20,7 @@
 
 namespace fs = std::filesystem;
 
-namespace tools {
+namespace rl {
 
 // ---- task sources ----
 
@@ -426,4 +426,4 @@ std::string train(const TrainOptions& opt) {
   return dir.string();
 }
 
-}  // namespace tools
+}  // namespace rl

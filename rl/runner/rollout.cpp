@@ -1,4 +1,4 @@
-#include "tools/support/rollout.h"
+#include "rl/runner/rollout.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 
-namespace tools {
+namespace rl {
 
 namespace {
 
@@ -244,4 +244,4 @@ StepStats RolloutEnvs::policy_step(const float* actions) {
   return st;
 }
 
-}  // namespace tools
+}  // namespace rl

@@ -10,30 +10,30 @@
 #include <string>
 #include <tuple>
 
-#include "tools/support/train_loop.h"
+#include "rl/runner/train_loop.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 // few envs, few steps, small networks
-tools::TrainConfig tiny() {
-  return tools::parse_train_config("", "tiny",
-                                   {"num_envs=4", "num_threads=1", "max_iterations=2", "save_interval=1",
-                                    "env.episode_length_s=0.3", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2",
-                                    "ppo.num_learning_epochs=2", "ppo.actor_hidden=[16,16]", "ppo.critic_hidden=[16,16]",
-                                    "curriculum.strategy=lp", "curriculum.stage_length=1",
-                                    "init_at_random_ep_len=false"});
+rl::TrainConfig tiny() {
+  return rl::parse_train_config("", "tiny",
+                                {"num_envs=4", "num_threads=1", "max_iterations=2", "save_interval=1",
+                                 "env.episode_length_s=0.3", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2",
+                                 "ppo.num_learning_epochs=2", "ppo.actor_hidden=[16,16]", "ppo.critic_hidden=[16,16]",
+                                 "curriculum.strategy=lp", "curriculum.stage_length=1",
+                                 "init_at_random_ep_len=false"});
 }
 
 TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
   const std::string ckpt = testing::TempDir() + "/herd_resume_k.ckpt";
-  tools::Trainer a(tiny());
+  rl::Trainer a(tiny());
   for (int i = 0; i < 2; ++i) a.iterate();
   a.save(ckpt);
   for (int i = 0; i < 3; ++i) a.iterate();
 
-  tools::Trainer b(tiny());
+  rl::Trainer b(tiny());
   b.load(ckpt);
   EXPECT_EQ(b.iteration(), 2);
   for (int i = 0; i < 3; ++i) b.iterate();
@@ -46,9 +46,9 @@ TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(a.curriculum().save_state(), b.curriculum().save_state());
   EXPECT_EQ(a.env().save_state(), b.env().save_state());
   // a run that differs (another seed) does differ: the comparison can fail
-  tools::TrainConfig other = tiny();
+  rl::TrainConfig other = tiny();
   other.seed = 2;
-  tools::Trainer c(other);
+  rl::Trainer c(other);
   for (int i = 0; i < 5; ++i) c.iterate();
   EXPECT_NE(c.ppo().policy().params()[0], pa[0]);
 }
@@ -56,46 +56,46 @@ TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
 // the cost terms' curriculum factor follows the PPO iteration counter, so a resumed run sets it too
 TEST(TrainLoop, PenaltyScaleFollowsTheIterationAcrossAResume) {
   const std::string ckpt = testing::TempDir() + "/herd_resume_penalty.ckpt";
-  tools::TrainConfig cfg = tiny();
+  rl::TrainConfig cfg = tiny();
   cfg.env.penalty_scale_start = 0.1;
   cfg.env.penalty_scale_rate = 0.9;
-  tools::Trainer a(cfg);
+  rl::Trainer a(cfg);
   for (int i = 0; i < 3; ++i) {
-    const tools::IterationStats st = a.iterate();
+    const rl::IterationStats st = a.iterate();
     EXPECT_DOUBLE_EQ(st.penalty_scale, std::pow(0.1, std::pow(0.9, i))) << "iteration " << i;
     EXPECT_DOUBLE_EQ(a.env().penalty_scale(), st.penalty_scale);
   }
   a.save(ckpt);
-  const tools::IterationStats next_a = a.iterate();
-  tools::Trainer b(cfg);
+  const rl::IterationStats next_a = a.iterate();
+  rl::Trainer b(cfg);
   b.load(ckpt);
-  const tools::IterationStats next_b = b.iterate();
+  const rl::IterationStats next_b = b.iterate();
   EXPECT_DOUBLE_EQ(next_b.penalty_scale, std::pow(0.1, std::pow(0.9, 3)));
   EXPECT_EQ(next_a.penalty_scale, next_b.penalty_scale);
   EXPECT_EQ(a.env().save_state(), b.env().save_state());
   // off by default
-  tools::Trainer c(tiny());
+  rl::Trainer c(tiny());
   EXPECT_EQ(c.iterate().penalty_scale, 1.0);
 }
 
 TEST(TrainLoop, RunFolderContents) {
   const std::string logs = testing::TempDir() + "/herd_logs_run_folder";
   fs::remove_all(logs);
-  tools::TrainOptions opt;
+  rl::TrainOptions opt;
   opt.cfg = tiny();
   opt.cfg.run_name = "tiny";
   opt.logs_root = logs;
   std::ostringstream console;
   opt.out = &console;
-  const std::string dir = tools::train(opt);
+  const std::string dir = rl::train(opt);
   EXPECT_EQ(fs::path(dir).parent_path(), fs::path(logs) / "flat");
   EXPECT_NE(fs::path(dir).filename().string().find("_tiny"), std::string::npos);
   for (const char* f : {"config.yaml", "metrics.csv", "metrics.jsonl", "model_1.ckpt", "model_2.ckpt"})
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   EXPECT_FALSE(fs::exists(fs::path(dir) / "model_2.ckpt.tmp"));
   // the resolved config reads back to the run's config
-  const tools::TrainConfig back = tools::load_run_config(dir);
-  EXPECT_EQ(tools::to_yaml(back), tools::to_yaml(opt.cfg));
+  const rl::TrainConfig back = rl::load_run_config(dir);
+  EXPECT_EQ(rl::to_yaml(back), rl::to_yaml(opt.cfg));
   // metrics: a header of rsl_rl tags and one row per iteration
   std::ifstream csv(fs::path(dir) / "metrics.csv");
   std::string header, row;
@@ -119,15 +119,15 @@ TEST(TrainLoop, RunFolderContents) {
   EXPECT_NE(out.find("steps/s (collection:"), std::string::npos);
   EXPECT_NE(out.find("ETA"), std::string::npos);
   // find_run / find_checkpoint pick the newest
-  EXPECT_EQ(tools::find_run(logs, "flat", ""), dir);
-  EXPECT_EQ(tools::find_checkpoint(dir, -1), (fs::path(dir) / "model_2.ckpt").string());
-  EXPECT_THROW(tools::find_checkpoint(dir, 7), std::invalid_argument);
-  EXPECT_THROW(tools::find_run(logs, "nope", ""), std::invalid_argument);
+  EXPECT_EQ(rl::find_run(logs, "flat", ""), dir);
+  EXPECT_EQ(rl::find_checkpoint(dir, -1), (fs::path(dir) / "model_2.ckpt").string());
+  EXPECT_THROW(rl::find_checkpoint(dir, 7), std::invalid_argument);
+  EXPECT_THROW(rl::find_run(logs, "nope", ""), std::invalid_argument);
   // resume: a new folder whose iterations continue at 3
   opt.resume = true;
   opt.checkpoint = 1;
   opt.cfg.max_iterations = 1;
-  const std::string dir2 = tools::train(opt);
+  const std::string dir2 = rl::train(opt);
   EXPECT_NE(dir2, dir);
   EXPECT_TRUE(fs::exists(fs::path(dir2) / "model_2.ckpt"));
 }
@@ -136,11 +136,11 @@ TEST(TrainLoop, RunFolderContents) {
 // estimates for exactly the tasks that finished episodes, positive and finite, and the distribution
 // follows them (softmax of S / beta with the floor)
 TEST(TrainLoop, PlrReceivesAbsGaeScores) {
-  tools::TrainConfig cfg = tiny();
+  rl::TrainConfig cfg = tiny();
   cfg.curriculum.strategy = "plr";
   cfg.curriculum.floor = 0.0;
   cfg.curriculum.plr.prioritization = "softmax";  // the paper's form, checked below
-  tools::Trainer tr(cfg);
+  rl::Trainer tr(cfg);
   // 0.3 s episodes are 15 steps: every env finishes one within 2 iterations of 8 steps
   for (int i = 0; i < 2; ++i) tr.iterate();
   const curriculum::Curriculum& cur = tr.curriculum();
@@ -168,11 +168,11 @@ TEST(TrainLoop, PlrReceivesAbsGaeScores) {
 TEST(TrainLoop, CurriculumSignalDoesNotMoveWithThePenaltyScale) {
   // k_i = start^(rate^i): 0.05, 0.22, 0.47, 0.69 against 1 throughout
   auto run = [](double start, double rate) {
-    tools::TrainConfig cfg = tiny();
+    rl::TrainConfig cfg = tiny();
     cfg.env.penalty_scale_start = start;
     cfg.env.penalty_scale_rate = rate;
     cfg.ppo.schedule = rl::LrSchedule::Fixed;
-    tools::Trainer tr(cfg);
+    rl::Trainer tr(cfg);
     tr.ppo().set_learning_rate(0.0);  // the same policy, so the same episodes at either factor
     double ppo_reward = 0.0;
     for (int i = 0; i < 4; ++i) ppo_reward += tr.iterate().mean_reward;  // over PPO's episode rewards
@@ -197,12 +197,12 @@ TEST(TrainLoop, CurriculumSignalDoesNotMoveWithThePenaltyScale) {
 
 // partial first episodes (init_at_random_ep_len) reach neither the curriculum nor the stage log
 TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
-  tools::TrainConfig cfg = tiny();
+  rl::TrainConfig cfg = tiny();
   cfg.init_at_random_ep_len = true;
   cfg.num_envs = 64;
   cfg.env.episode_length_s = 2.0;  // 100 steps: no env finishes a full episode in 2 x 8 steps
   cfg.env.base_contact_threshold = 1e9;  // no falls
-  tools::Trainer tr(cfg);
+  rl::Trainer tr(cfg);
   int64_t episodes = 0;
   for (int i = 0; i < 2; ++i) episodes += tr.iterate().episodes;
   EXPECT_GT(episodes, 0);  // the partial first episodes did end
@@ -210,9 +210,9 @@ TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
   for (int t = 0; t < tr.curriculum().space().num_tasks(); ++t) fed += tr.curriculum().rewards().total_count(t);
   EXPECT_EQ(fed, 0);
   // with 15-step episodes every env starts a full one within 15 steps and ends it within 30
-  tools::TrainConfig short_cfg = cfg;
+  rl::TrainConfig short_cfg = cfg;
   short_cfg.env.episode_length_s = 0.3;
-  tools::Trainer s(short_cfg);
+  rl::Trainer s(short_cfg);
   for (int i = 0; i < 4; ++i) s.iterate();
   long fed_short = 0;
   for (int t = 0; t < s.curriculum().space().num_tasks(); ++t) fed_short += s.curriculum().rewards().total_count(t);
@@ -222,22 +222,22 @@ TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
 // a PLR run resumed from a checkpoint equals the uninterrupted one, open episodes' |GAE| sums and
 // the stage log included
 TEST(TrainLoop, PlrResumeEqualsAnUninterruptedRun) {
-  tools::TrainConfig cfg = tiny();
+  rl::TrainConfig cfg = tiny();
   cfg.curriculum.strategy = "plr";
   const std::string ckpt = testing::TempDir() + "/herd_resume_plr.ckpt";
-  tools::Trainer a(cfg);
+  rl::Trainer a(cfg);
   a.iterate();  // mid-episode: the |GAE| sums and trackers are open
   a.save(ckpt);
   for (int i = 0; i < 3; ++i) a.iterate();
-  tools::Trainer b(cfg);
+  rl::Trainer b(cfg);
   b.load(ckpt);
   for (int i = 0; i < 3; ++i) b.iterate();
   EXPECT_EQ(a.curriculum().save_state(), b.curriculum().save_state());
   EXPECT_EQ(a.stage_log().save_state(), b.stage_log().save_state());
   // the comparison can fail: another seed's curriculum differs
-  tools::TrainConfig other = cfg;
+  rl::TrainConfig other = cfg;
   other.seed = 5;
-  tools::Trainer d(other);
+  rl::Trainer d(other);
   for (int i = 0; i < 4; ++i) d.iterate();
   EXPECT_NE(d.curriculum().save_state(), a.curriculum().save_state());
 }
@@ -246,12 +246,12 @@ TEST(TrainLoop, PlrResumeEqualsAnUninterruptedRun) {
 TEST(TrainLoop, StageLogFiles) {
   const std::string logs = testing::TempDir() + "/herd_logs_stage_files";
   fs::remove_all(logs);
-  tools::TrainOptions opt;
+  rl::TrainOptions opt;
   opt.cfg = tiny();
   opt.cfg.max_iterations = 3;
   opt.logs_root = logs;
   opt.run_dir = logs + "/exact_folder";
-  const std::string dir = tools::train(opt);
+  const std::string dir = rl::train(opt);
   EXPECT_EQ(dir, opt.run_dir);
   std::ifstream f(fs::path(dir) / "curriculum.csv");
   std::string l;
@@ -267,7 +267,7 @@ TEST(TrainLoop, StageLogFiles) {
   while (std::getline(st, l)) ++rows;
   EXPECT_EQ(rows, 3);
   // a non-empty run folder is refused
-  EXPECT_THROW(tools::train(opt), std::invalid_argument);
+  EXPECT_THROW(rl::train(opt), std::invalid_argument);
 }
 
 }  // namespace

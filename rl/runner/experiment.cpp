@@ -1,5 +1,5 @@
 // `herd experiment`: the grid of runs, their evaluation and the figures (see experiment.h).
-#include "tools/support/experiment.h"
+#include "rl/runner/experiment.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -13,17 +13,17 @@
 #include <stdexcept>
 
 #include "curriculum/task_space.h"
-#include "tools/support/config.h"
-#include "tools/support/evaluate.h"
-#include "tools/support/train_loop.h"
+#include "rl/runner/config.h"
+#include "rl/runner/evaluate.h"
+#include "rl/runner/train_loop.h"
 
 #ifndef HERD_SOURCE_DIR
-#error "tools/support/experiment.cpp needs HERD_SOURCE_DIR (tools/CMakeLists.txt defines it)"
+#error "rl/runner/experiment.cpp needs HERD_SOURCE_DIR (rl/runner/CMakeLists.txt defines it)"
 #endif
 
 namespace fs = std::filesystem;
 
-namespace tools {
+namespace rl {
 
 namespace {
 
@@ -294,4 +294,4 @@ ExperimentResult run_experiment(const ExperimentOptions& o) {
   return res;
 }
 
-}  // namespace tools
+}  // namespace rl

@@ -1,5 +1,5 @@
 // The training config: one field list (visit_*) read from YAML, written back as YAML.
-#include "tools/support/config.h"
+#include "rl/runner/config.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -14,10 +14,10 @@
 #include "terrain/generators.h"
 
 #ifndef HERD_SOURCE_DIR
-#error "tools/support/config.cpp needs HERD_SOURCE_DIR (tools/CMakeLists.txt defines it)"
+#error "rl/runner/config.cpp needs HERD_SOURCE_DIR (rl/runner/CMakeLists.txt defines it)"
 #endif
 
-namespace tools {
+namespace rl {
 
 std::string task_config_dir() { return std::string(HERD_SOURCE_DIR) + "/rl/tasks"; }
 
@@ -532,4 +532,4 @@ std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t) {
   return keys;
 }
 
-}  // namespace tools
+}  // namespace rl

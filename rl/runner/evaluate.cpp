@@ -1,5 +1,5 @@
 // Evaluation of a trained policy over its task space (see evaluate.h).
-#include "tools/support/evaluate.h"
+#include "rl/runner/evaluate.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -13,11 +13,11 @@
 #include <stdexcept>
 
 #include "robot/anymal_d.h"
-#include "tools/support/train_loop.h"
+#include "rl/runner/train_loop.h"
 
 namespace fs = std::filesystem;
 
-namespace tools {
+namespace rl {
 
 namespace {
 
@@ -206,4 +206,4 @@ EvalReport evaluate_run(const std::string& run_dir, const std::string& ckpt, con
   return rep;
 }
 
-}  // namespace tools
+}  // namespace rl

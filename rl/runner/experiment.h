@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace tools {
+namespace rl {
 
 struct ExperimentOptions {
   std::string task;                  // rl/tasks/<task>.yaml, or
@@ -61,4 +61,4 @@ std::string plot_script_path();
 // matplotlib is installed; throws std::runtime_error when the script fails
 bool plot_experiment(const std::string& dir, std::string& message);
 
-}  // namespace tools
+}  // namespace rl

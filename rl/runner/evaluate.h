@@ -23,7 +23,7 @@
 #include "curriculum/metrics.h"
 #include "curriculum/task_space.h"
 
-namespace tools {
+namespace rl {
 
 struct EvalOptions {
   int episodes = 16;        // per task
@@ -51,4 +51,4 @@ std::vector<std::string> eval_csv_header(const curriculum::TaskSpace& space);
 // evaluates checkpoint `ckpt` of the run in `run_dir` and writes the CSV and JSON next to it
 EvalReport evaluate_run(const std::string& run_dir, const std::string& ckpt, const EvalOptions& opt);
 
-}  // namespace tools
+}  // namespace rl

@@ -26,7 +26,7 @@
 #include "sim/step.h"
 #include "terrain/layout.h"
 
-namespace tools {
+namespace rl {
 
 enum class RolloutAction { Zero, Random };
 // "zero" | "random"; anything else throws std::invalid_argument naming the value
@@ -144,4 +144,4 @@ void run_rollout(const sim::Model& m, const RolloutConfig& c, const terrain::Ter
   }
 }
 
-}  // namespace tools
+}  // namespace rl

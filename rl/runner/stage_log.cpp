@@ -1,5 +1,5 @@
 // Per-stage training logs and PLR's per-episode |GAE| (see stage_log.h).
-#include "tools/support/stage_log.h"
+#include "rl/runner/stage_log.h"
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace tools {
+namespace rl {
 
 namespace {
 
@@ -239,4 +239,4 @@ void StageLog::load_state(const std::string& blob) {
   last_episodes_ = long(last[1]);
 }
 
-}  // namespace tools
+}  // namespace rl

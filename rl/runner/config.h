@@ -12,7 +12,7 @@
 #include "rl/ppo/config.h"
 #include "terrain/layout.h"
 
-namespace tools {
+namespace rl {
 
 // one command axis of the task space: |cmd| in [lo, hi] cut into `cells` tasks (a curriculum
 // dimension when cells > 1 or lo < hi; a constant range otherwise)
@@ -78,4 +78,4 @@ curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t);
 terrain::TerrainKey task_terrain(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task);
 std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t);
 
-}  // namespace tools
+}  // namespace rl
