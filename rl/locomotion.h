@@ -140,7 +140,7 @@ struct TaskInfo {
   terrain::TerrainKey terrain;
 };
 
-// the owner of the task distribution (tools/ wires a curriculum behind it); called serially
+// the owner of the task distribution (rl/runner wires a curriculum behind it); called serially
 class TaskSource {
  public:
   virtual ~TaskSource() = default;

@@ -7,10 +7,10 @@
 #include <string>
 
 #include "curriculum/task_space.h"
-#include "tools/command.h"
 #include "rl/runner/config.h"
 #include "rl/runner/evaluate.h"
-#include "rl/runner/train_loop.h"
+#include "rl/runner/run_folder.h"
+#include "tools/command.h"
 
 namespace {
 

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -530,6 +531,25 @@ std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t) {
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
     }
   return keys;
+}
+
+rl::TaskInfo task_info_from_cells(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task,
+                                  const std::function<curriculum::Interval(int dim)>& interval) {
+  if (task < 0 || task >= space.num_tasks())
+    throw std::out_of_range("task id " + std::to_string(task) + " outside 0.." + std::to_string(space.num_tasks() - 1));
+  rl::TaskInfo info;
+  const std::array<std::pair<const char*, CommandAxisConfig>, 3> axes = {{{"vx", t.vx}, {"vy", t.vy}, {"wz", t.wz}}};
+  for (int a = 0; a < 3; ++a) {
+    const auto& [name, axis] = axes[a];
+    if (space.has_dim(name)) {
+      const curriculum::Interval iv = interval(space.dim_index(name));
+      info.command[a] = {iv.a, iv.b, true};
+    } else {
+      info.command[a] = {axis.lo, axis.hi, true};
+    }
+  }
+  info.terrain = task_terrain(t, space, task);
+  return info;
 }
 
 }  // namespace rl

@@ -4,6 +4,7 @@
 // came from (the file, or the override); a value of the wrong type names the key and the value.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,5 +78,11 @@ curriculum::TaskSpaceConfig task_space_config(const TaskSpaceSpec& t);
 // type and level), and every terrain a task of the spec can have
 terrain::TerrainKey task_terrain(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task);
 std::vector<terrain::TerrainKey> task_terrain_keys(const TaskSpaceSpec& t);
+
+// the env's TaskInfo of a task: a command axis that is a dimension of the space gets interval(dim)
+// (the task's cell, or a curriculum's range in it), any other axis its constant range; the terrain
+// of task_terrain. Throws std::out_of_range for a task outside the space.
+rl::TaskInfo task_info_from_cells(const TaskSpaceSpec& t, const curriculum::TaskSpace& space, int task,
+                                  const std::function<curriculum::Interval(int dim)>& interval);
 
 }  // namespace rl

@@ -16,14 +16,32 @@
 //                          "mean_epte_sp_vx", "mean_epte_sp_wz", "mean_survival", "mean_reward", "seconds"}
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
 #include "curriculum/metrics.h"
 #include "curriculum/task_space.h"
+#include "rl/locomotion.h"
+#include "rl/runner/config.h"
 
 namespace rl {
+
+// every task of a task space in turn: env e runs task e / envs_per_task, commands inside the cell
+class EvalTaskSource : public rl::TaskSource {
+ public:
+  EvalTaskSource(const TaskSpaceSpec& spec, int envs_per_task);
+  int next_task(int env) override { return env / per_task_; }
+  rl::TaskInfo task_info(int task) const override;
+  const curriculum::TaskSpace& space() const { return space_; }
+  std::vector<terrain::TerrainKey> terrain_keys() const;
+
+ private:
+  TaskSpaceSpec spec_;
+  curriculum::TaskSpace space_;
+  int per_task_;
+};
 
 struct EvalOptions {
   int episodes = 16;        // per task
@@ -50,5 +68,9 @@ std::vector<std::string> eval_csv_header(const curriculum::TaskSpace& space);
 
 // evaluates checkpoint `ckpt` of the run in `run_dir` and writes the CSV and JSON next to it
 EvalReport evaluate_run(const std::string& run_dir, const std::string& ckpt, const EvalOptions& opt);
+
+// the success rate, means and seconds of an eval JSON (model_<it>_eval.json); nullopt when the file
+// is missing or not JSON
+std::optional<EvalReport> read_eval_summary(const std::string& json_path);
 
 }  // namespace rl

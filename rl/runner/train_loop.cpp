@@ -7,15 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <stdexcept>
 
-#include "robot/anymal_d.h"
 #include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
+#include "robot/anymal_d.h"
 #include "terrain/generators.h"
 
 namespace fs = std::filesystem;
@@ -30,66 +28,11 @@ CurriculumTaskSource::CurriculumTaskSource(curriculum::Curriculum& cur, const Ta
 int CurriculumTaskSource::next_task(int) { return cur_->sample_task(); }
 
 rl::TaskInfo CurriculumTaskSource::task_info(int task) const {
-  const curriculum::TaskSpace& space = cur_->space();
-  if (task < 0 || task >= space.num_tasks())
-    throw std::out_of_range("task id " + std::to_string(task) + " outside 0.." + std::to_string(space.num_tasks() - 1));
-  rl::TaskInfo info;
-  const std::array<std::pair<const char*, CommandAxisConfig>, 3> axes = {
-      {{"vx", spec_.vx}, {"vy", spec_.vy}, {"wz", spec_.wz}}};
-  for (int a = 0; a < 3; ++a) {
-    const auto& [name, axis] = axes[a];
-    if (space.has_dim(name)) {
-      // the curriculum's interval (SC clips it to its current range)
-      const curriculum::Interval iv = cur_->command_interval(task, space.dim_index(name));
-      info.command[a] = {iv.a, iv.b, true};
-    } else {
-      info.command[a] = {axis.lo, axis.hi, true};
-    }
-  }
-  info.terrain = task_terrain(spec_, space, task);
-  return info;
+  // the curriculum's interval (SC clips it to its current range)
+  return task_info_from_cells(spec_, cur_->space(), task, [&](int dim) { return cur_->command_interval(task, dim); });
 }
 
 std::vector<terrain::TerrainKey> CurriculumTaskSource::terrain_keys() const { return task_terrain_keys(spec_); }
-
-FixedCommandSource::FixedCommandSource(const std::array<double, 3>& cmd, terrain::TerrainKey key) {
-  for (int a = 0; a < 3; ++a) info_.command[a] = {cmd[a], cmd[a], false};
-  info_.terrain = key;
-}
-
-rl::TaskInfo FixedCommandSource::task_info(int task) const {
-  if (task != 0) throw std::out_of_range("task id " + std::to_string(task) + ": the fixed command has task 0 only");
-  return info_;
-}
-
-EvalTaskSource::EvalTaskSource(const TaskSpaceSpec& spec, int envs_per_task)
-    : spec_(spec), space_(task_space_config(spec)), per_task_(envs_per_task) {
-  if (envs_per_task < 1) throw std::invalid_argument("episodes per task must be >= 1, not " + std::to_string(envs_per_task));
-}
-
-rl::TaskInfo EvalTaskSource::task_info(int task) const {
-  if (task < 0 || task >= space_.num_tasks())
-    throw std::out_of_range("task id " + std::to_string(task) + " outside 0.." + std::to_string(space_.num_tasks() - 1));
-  rl::TaskInfo info;
-  const std::array<std::pair<const char*, CommandAxisConfig>, 3> axes = {{{"vx", spec_.vx}, {"vy", spec_.vy}, {"wz", spec_.wz}}};
-  for (int a = 0; a < 3; ++a) {
-    const auto& [name, axis] = axes[a];
-    if (space_.has_dim(name)) {
-      const curriculum::Interval iv = space_.interval(task, space_.dim_index(name));
-      info.command[a] = {iv.a, iv.b, true};
-    } else {
-      info.command[a] = {axis.lo, axis.hi, true};
-    }
-  }
-  info.terrain = task_terrain(spec_, space_, task);
-  return info;
-}
-
-std::vector<terrain::TerrainKey> EvalTaskSource::terrain_keys() const { return task_terrain_keys(spec_); }
-
-TrainConfig load_run_config(const std::string& run_dir) {
-  return load_train_config((fs::path(run_dir) / "config.yaml").string());
-}
 
 std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt) {
   rl::PpoConfig pc = cfg.ppo;
@@ -278,15 +221,6 @@ std::vector<std::optional<double>> metric_values(const IterationStats& s) {
   return v;
 }
 
-std::string timestamp() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d_%H-%M-%S", &tm);
-  return buf;
-}
-
 std::string hms(double s) {
   const long n = std::lround(std::max(0.0, s));
   return fmt::format("{:02d}:{:02d}:{:02d}", n / 3600, (n / 60) % 60, n % 60);
@@ -328,50 +262,10 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
   os.flush();
 }
 
-}  // namespace
-
-std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run) {
-  const fs::path exp = fs::path(logs_root) / experiment;
-  if (!load_run.empty() && load_run != "-1") {
-    // a run folder name under logs/<experiment>/, or a path to a run folder
-    const fs::path p = fs::path(load_run).is_absolute() || fs::is_directory(load_run) ? fs::path(load_run) : exp / load_run;
-    if (!fs::is_directory(p)) throw std::invalid_argument("--load_run " + load_run + ": no run folder " + p.string());
-    return p.string();
-  }
-  if (!fs::is_directory(exp)) throw std::invalid_argument("no runs under " + exp.string());
-  std::vector<std::string> runs;
-  for (const auto& d : fs::directory_iterator(exp))
-    if (d.is_directory()) runs.push_back(d.path().filename().string());
-  if (runs.empty()) throw std::invalid_argument("no runs under " + exp.string());
-  std::sort(runs.begin(), runs.end());  // timestamps sort in time order
-  return (exp / runs.back()).string();
-}
-
-std::string find_checkpoint(const std::string& run_dir, int checkpoint) {
-  if (checkpoint >= 0) {
-    const fs::path p = fs::path(run_dir) / fmt::format("model_{}.ckpt", checkpoint);
-    if (!fs::exists(p)) throw std::invalid_argument("--checkpoint " + std::to_string(checkpoint) + ": no " + p.string());
-    return p.string();
-  }
-  const std::regex re("model_([0-9]+)\\.ckpt");
-  long best = -1;
-  for (const auto& f : fs::directory_iterator(run_dir)) {
-    std::smatch m;
-    const std::string name = f.path().filename().string();
-    if (std::regex_match(name, m, re)) best = std::max(best, std::stol(m[1]));
-  }
-  if (best < 0) throw std::invalid_argument("no model_<iteration>.ckpt in " + run_dir);
-  return (fs::path(run_dir) / fmt::format("model_{}.ckpt", best)).string();
-}
-
-std::string train(const TrainOptions& opt) {
+// logs/<experiment>/<timestamp>[_<run_name>] (with _<k> while taken), or opt.run_dir when it is
+// new or empty; created
+fs::path create_run_folder(const TrainOptions& opt) {
   const TrainConfig& cfg = opt.cfg;
-  // the checkpoint to resume, found before a new run folder exists
-  std::string resume_from;
-  if (opt.resume) resume_from = find_checkpoint(find_run(opt.logs_root, cfg.experiment_name, opt.load_run), opt.checkpoint);
-  Trainer tr(cfg);
-  if (opt.resume) tr.load(resume_from);
-
   std::string name = timestamp();
   if (!cfg.run_name.empty()) name += "_" + cfg.run_name;
   fs::path dir = fs::path(opt.logs_root) / cfg.experiment_name / name;
@@ -381,20 +275,51 @@ std::string train(const TrainOptions& opt) {
     if (fs::exists(dir) && !fs::is_empty(dir)) throw std::invalid_argument("run folder " + dir.string() + " exists and is not empty");
   }
   fs::create_directories(dir);
-  tr.stage_log().open(dir.string());
-  {
-    std::ofstream f(dir / "config.yaml");
-    f << "# resolved config of this run (herd train)\n";
-    if (opt.resume) f << "# resumed from " << resume_from << "\n";
-    f << to_yaml(cfg);
-    if (!f) throw std::runtime_error("cannot write " + (dir / "config.yaml").string());
+  return dir;
+}
+
+// metrics.csv and metrics.jsonl of a run folder: rsl_rl's tags, one row per iteration
+class MetricsFiles {
+ public:
+  explicit MetricsFiles(const fs::path& dir) : csv_(dir / "metrics.csv"), jsonl_(dir / "metrics.jsonl"), tags_(metric_tags()) {
+    if (!csv_ || !jsonl_) throw std::runtime_error("cannot write the metrics files in " + dir.string());
+    csv_ << "iteration";
+    for (const auto& t : tags_) csv_ << "," << t;
+    csv_ << "\n";
   }
-  std::ofstream csv(dir / "metrics.csv"), jsonl(dir / "metrics.jsonl");
-  if (!csv || !jsonl) throw std::runtime_error("cannot write the metrics files in " + dir.string());
-  const std::vector<std::string> tags = metric_tags();
-  csv << "iteration";
-  for (const auto& t : tags) csv << "," << t;
-  csv << "\n";
+
+  void write(const IterationStats& s) {
+    const std::vector<std::optional<double>> vals = metric_values(s);
+    nlohmann::json j;
+    j["iteration"] = s.iteration;
+    csv_ << s.iteration;
+    for (size_t i = 0; i < tags_.size(); ++i) {
+      csv_ << ",";
+      if (vals[i]) csv_ << fmt::format("{:.9g}", *vals[i]);
+      j[tags_[i]] = vals[i] ? nlohmann::json(*vals[i]) : nlohmann::json(nullptr);
+    }
+    csv_ << "\n" << std::flush;
+    jsonl_ << j.dump() << "\n" << std::flush;
+  }
+
+ private:
+  std::ofstream csv_, jsonl_;
+  std::vector<std::string> tags_;
+};
+
+}  // namespace
+
+std::string train(const TrainOptions& opt) {
+  const TrainConfig& cfg = opt.cfg;
+  // the checkpoint to resume, found before a new run folder exists
+  std::string resume_from;
+  if (opt.resume) resume_from = find_checkpoint(find_run(opt.logs_root, cfg.experiment_name, opt.load_run), opt.checkpoint);
+  Trainer tr(cfg);
+  if (opt.resume) tr.load(resume_from);
+  const fs::path dir = create_run_folder(opt);
+  tr.stage_log().open(dir.string());
+  write_run_config(dir.string(), cfg, resume_from);
+  MetricsFiles metrics(dir);
 
   const int64_t first = tr.iteration(), last = first + cfg.max_iterations;
   const auto start = std::chrono::steady_clock::now();
@@ -402,27 +327,18 @@ std::string train(const TrainOptions& opt) {
   while (tr.iteration() < last) {
     const IterationStats s = tr.iterate();
     steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
-    const std::vector<std::optional<double>> vals = metric_values(s);
-    nlohmann::json j;
-    j["iteration"] = s.iteration;
-    csv << s.iteration;
-    for (size_t i = 0; i < tags.size(); ++i) {
-      csv << ",";
-      if (vals[i]) csv << fmt::format("{:.9g}", *vals[i]);
-      j[tags[i]] = vals[i] ? nlohmann::json(*vals[i]) : nlohmann::json(nullptr);
+    metrics.write(s);
+    if (opt.out) {
+      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = total / double(s.iteration - first) * double(last - s.iteration);
+      print_block(*opt.out, s, last, total, eta, steps);
+      if (s.stage_closed)
+        *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
+                 << fmt::format("{:.3f}", s.success_rate) << "\n";
     }
-    csv << "\n" << std::flush;
-    jsonl << j.dump() << "\n" << std::flush;
-    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = total / double(s.iteration - first) * double(last - s.iteration);
-    if (opt.out) print_block(*opt.out, s, last, total, eta, steps);
-    if (opt.out && s.stage_closed)
-      *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
-               << fmt::format("{:.3f}", s.success_rate) << "\n";
-    if (s.iteration % cfg.save_interval == 0 || s.iteration == last)
-      tr.save((dir / fmt::format("model_{}.ckpt", s.iteration)).string());
+    if (s.iteration % cfg.save_interval == 0 || s.iteration == last) tr.save((dir / checkpoint_name(s.iteration)).string());
   }
-  if (cfg.max_iterations == 0) tr.save((dir / fmt::format("model_{}.ckpt", tr.iteration())).string());
+  if (cfg.max_iterations == 0) tr.save((dir / checkpoint_name(tr.iteration())).string());
   return dir.string();
 }
 

@@ -20,10 +20,11 @@
 #include "curriculum/curriculum.h"
 #include "rl/locomotion.h"
 #include "rl/ppo/ppo.h"
+#include "rl/runner/config.h"
+#include "rl/runner/run_folder.h"
+#include "rl/runner/stage_log.h"
 #include "sim/model.h"
 #include "terrain/layout.h"
-#include "rl/runner/config.h"
-#include "rl/runner/stage_log.h"
 
 namespace rl {
 
@@ -38,17 +39,6 @@ class CurriculumTaskSource : public rl::TaskSource {
  private:
   curriculum::Curriculum* cur_;
   TaskSpaceSpec spec_;
-};
-
-// a fixed task: one signed command (play)
-class FixedCommandSource : public rl::TaskSource {
- public:
-  FixedCommandSource(const std::array<double, 3>& cmd, terrain::TerrainKey key);
-  int next_task(int) override { return 0; }
-  rl::TaskInfo task_info(int task) const override;
-
- private:
-  rl::TaskInfo info_;
 };
 
 // what one iteration did (the metrics row)
@@ -115,30 +105,8 @@ struct TrainOptions {
 // the run folder; returns its path
 std::string train(const TrainOptions& opt);
 
-// logs/<experiment>/<run>/: the folder of load_run ("" or "-1": the newest), and its checkpoint file
-// (checkpoint -1: the highest iteration); throw naming what is missing
-std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run);
-std::string find_checkpoint(const std::string& run_dir, int checkpoint);
-
-// the resolved config of a run folder (its config.yaml)
-TrainConfig load_run_config(const std::string& run_dir);
 // a policy for inference on up to num_envs observations, restored from a checkpoint of that config
 std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt);
-
-// every task of a task space in turn: env e runs task e / envs_per_task, commands inside the cell
-class EvalTaskSource : public rl::TaskSource {
- public:
-  EvalTaskSource(const TaskSpaceSpec& spec, int envs_per_task);
-  int next_task(int env) override { return env / per_task_; }
-  rl::TaskInfo task_info(int task) const override;
-  const curriculum::TaskSpace& space() const { return space_; }
-  std::vector<terrain::TerrainKey> terrain_keys() const;
-
- private:
-  TaskSpaceSpec spec_;
-  curriculum::TaskSpace space_;
-  int per_task_;
-};
 
 // rsl_rl's tag names of a metrics row, in the CSV column order
 std::vector<std::string> metric_tags();

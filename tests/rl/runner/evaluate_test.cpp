@@ -5,16 +5,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "rl/runner/config.h"
+#include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
-
-namespace fs = std::filesystem;
+#include "terrain/generators.h"
+#include "tests/support/tiny_run.h"
 
 namespace {
 
@@ -55,15 +56,7 @@ TEST(Evaluate, CsvHeaderOfExperimentC) {
 }
 
 TEST(Evaluate, TinyRunCsvAndJson) {
-  const std::string logs = testing::TempDir() + "/herd_evaluate_logs";
-  fs::remove_all(logs);
-  rl::TrainOptions opt;
-  opt.cfg = rl::parse_train_config("", "tiny",
-                                   {"num_envs=4", "num_threads=1", "max_iterations=1", "env.episode_length_s=0.2",
-                                    "ppo.num_steps_per_env=4", "ppo.num_mini_batches=1", "ppo.num_learning_epochs=1",
-                                    "ppo.actor_hidden=[8]", "ppo.critic_hidden=[8]", "tasks.vx.cells=4"});
-  opt.logs_root = logs;
-  const std::string dir = rl::train(opt);
+  const std::string dir = test_support::train_tiny_run(testing::TempDir() + "/herd_evaluate_logs", {"tasks.vx.cells=4"});
   rl::EvalOptions eo;
   eo.episodes = 2;
   eo.tasks = {3, 1};
@@ -99,6 +92,37 @@ TEST(Evaluate, TinyRunCsvAndJson) {
   EXPECT_EQ(j["tasks"], 2);
   EXPECT_EQ(j["success_rate"], 0.0);
   EXPECT_NEAR(j["mean_epte_sp_vx"].get<double>(), (r.metrics[0].mean_epte_vx + r.metrics[1].mean_epte_vx) / 2, 1e-12);
+  // the summary reads back what the JSON holds
+  const std::optional<rl::EvalReport> back = rl::read_eval_summary(r.json_path);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->success_rate, r.success_rate);
+  EXPECT_EQ(back->mean_epte_vx, r.mean_epte_vx);
+  EXPECT_EQ(back->mean_epte_wz, r.mean_epte_wz);
+  EXPECT_EQ(back->mean_survival, r.mean_survival);
+  EXPECT_EQ(back->mean_reward, r.mean_reward);
+  EXPECT_EQ(back->seconds, r.seconds);
+  EXPECT_FALSE(rl::read_eval_summary(dir + "/no_such_eval.json").has_value());
+  std::ofstream(dir + "/broken_eval.json") << "{ not json";
+  EXPECT_FALSE(rl::read_eval_summary(dir + "/broken_eval.json").has_value());
+}
+
+// env e of an eval runs task e / episodes, its command inside the task's cell; a constant axis keeps its range
+TEST(Evaluate, TaskSourceCommandsInsideTheCell) {
+  const rl::TrainConfig c = rl::parse_train_config("", "my.yaml", {"tasks.vx.cells=4", "tasks.wz.lo=0.5", "tasks.wz.hi=0.5"});
+  rl::EvalTaskSource s(c.tasks, 3);
+  ASSERT_EQ(s.space().num_tasks(), 4);
+  EXPECT_EQ(s.next_task(0), 0);
+  EXPECT_EQ(s.next_task(11), 3);
+  const rl::TaskInfo info = s.task_info(3);
+  EXPECT_EQ(info.command[0].lo, 3.0);
+  EXPECT_EQ(info.command[0].hi, 4.0);
+  EXPECT_EQ(info.command[1].hi, 0.0);
+  EXPECT_EQ(info.command[2].lo, 0.5);
+  EXPECT_EQ(info.command[2].hi, 0.5);
+  EXPECT_EQ(info.terrain.type, terrain::TerrainType::Flat);
+  EXPECT_THROW(s.task_info(4), std::out_of_range);
+  EXPECT_THROW(s.task_info(-1), std::out_of_range);
+  EXPECT_THROW(rl::EvalTaskSource(c.tasks, 0), std::invalid_argument);
 }
 
 }  // namespace

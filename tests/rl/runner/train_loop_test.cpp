@@ -10,6 +10,7 @@
 #include <string>
 #include <tuple>
 
+#include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
 
 namespace fs = std::filesystem;
