@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "sim/engine.h"
 #include "sim/lane.h"
@@ -146,6 +147,110 @@ std::string cell_line(const BenchCell& h, const BenchCell& mj) {
   return buf;
 }
 
+// one scene's settled prototypes of both engines and MuJoCo's model of its field
+struct SceneSetup {
+  const BenchWorkload& w;
+  const MujocoScene& ms;
+  const mjModel* mjm;
+  const std::vector<MjDataPtr>& mj_protos;
+  const HerdPrototypes& herd_protos;
+};
+
+// bytes per env: of the policy-step engine at its largest N, else of the largest physics engine
+struct BytesPerEnv {
+  int envs = 0;
+  bool policy = false;
+  void take(const sim::Engine& e, bool policy_step, BenchReport& rep) {
+    if ((policy_step && !policy) || (policy_step == policy && e.num_envs() >= envs)) {
+      rep.herd_bytes_per_env = e.bytes_per_env();
+      rep.herd_bytes_envs = envs = e.num_envs();
+      rep.herd_bytes_policy = policy = policy_step;
+    }
+  }
+};
+
+// both engines on one cell (scene, n envs, t threads), each from its settled prototypes; the
+// repetitions alternate which engine goes first, and an engine past the cell budget stops
+std::pair<BenchCell, BenchCell> measure_cell(const sim::Model& m, const BenchOptions& o, const SceneSetup& sc,
+                                             const MujocoPool& pool, BenchScene scene, int n, int t,
+                                             BytesPerEnv& bytes, BenchReport& rep) {
+  MujocoBenchEnvs mj(sc.ms, sc.mjm, sc.w, sc.mj_protos, pool, n);
+  // physics steps in Engine::step calls of `decimation` steps (a target is held that long)
+  HerdBenchEnvs herd(m, sc.w, sc.herd_protos, n, t, o.decimation, false);
+  bytes.take(herd.engine(), false, rep);
+  // calibration (and warm-up: Herd's reset cleared its warm start)
+  BenchCell hc, mc;
+  hc.engine = "herd";
+  mc.engine = "mujoco";
+  hc.scene = mc.scene = scene;
+  hc.envs = mc.envs = n;
+  hc.threads = mc.threads = t;
+  const int hcalls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
+  hc.steps_per_env = hcalls * o.decimation;
+  mc.steps_per_env = steps_per_rep(o, mj.run(1, t), n);
+  double hcon = 0.0, mcon = 0.0;
+  double hsum = 0.0, msum = 0.0;
+  for (int r = 0; r < o.repeats; ++r) {
+    for (int side = 0; side < 2; ++side) {
+      if ((side == 0) == (r % 2 == 0)) {
+        if (r > 0 && hsum > o.cell_budget) continue;
+        hc.reps.push_back(herd.run(hcalls, false));
+        hsum += hc.reps.back().wall_s;
+        hcon += herd.contacts_per_env();
+      } else {
+        if (r > 0 && msum > o.cell_budget) continue;
+        mc.reps.push_back(mj.run(mc.steps_per_env, t));
+        msum += mc.reps.back().wall_s;
+        mcon += mj.contacts_per_env();
+      }
+    }
+  }
+  hc.contacts_per_env = hcon / double(hc.reps.size());
+  mc.contacts_per_env = mcon / double(mc.reps.size());
+  hc.base_z_mean = herd.base_z_mean();
+  mc.base_z_mean = mj.base_z_mean();
+  mc.warnings = mj.warnings();
+  return {hc, mc};
+}
+
+// one profiled repetition of Herd's physics at n envs, one thread
+BenchProfileCell profile_scene(const sim::Model& m, const BenchOptions& o, const SceneSetup& sc, BenchScene scene, int n) {
+  HerdBenchEnvs herd(m, sc.w, sc.herd_protos, n, 1, o.decimation, false, true);
+  const int calls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
+  herd.engine().clear_profile();
+  const BenchTiming t = herd.run(calls, false);
+  const sim::EngineProfile p = herd.engine().profile();
+  BenchProfileCell pc;
+  pc.scene = scene;
+  pc.envs = n;
+  pc.env_steps = t.env_steps;
+  pc.stages = {{"actuation", p.actuation}, {"kinematics", p.kinematics}, {"contacts", p.contacts},
+               {"mass", p.mass},           {"bias", p.bias},             {"solve", p.solve},
+               {"integrate", p.integrate}, {"outputs", p.outputs}};
+  pc.fcl_calls = p.fcl_calls;
+  return pc;
+}
+
+// Herd's policy step (decimation, height scan, zero actions) at n envs and t threads
+BenchPolicyCell measure_policy(const sim::Model& m, const BenchOptions& o, const SceneSetup& sc, BenchScene scene, int n,
+                               int t, BytesPerEnv& bytes, BenchReport& rep) {
+  HerdBenchEnvs herd(m, sc.w, sc.herd_protos, n, t, o.decimation, true);
+  bytes.take(herd.engine(), true, rep);
+  BenchPolicyCell pc;
+  pc.scene = scene;
+  pc.envs = n;
+  pc.threads = t;
+  // calibration and warm-up; --steps counts physics steps, a policy step is `decimation` of them
+  const BenchTiming cal = herd.run(1, true);
+  pc.steps_per_env = o.steps > 0 ? std::max(1, o.steps / o.decimation) : steps_per_rep(o, cal, n);
+  double sum = 0.0;
+  for (int r = 0; r < o.repeats && (r == 0 || sum <= o.cell_budget); ++r) {
+    pc.reps.push_back(herd.run(pc.steps_per_env, true));
+    sum += pc.reps.back().wall_s;
+  }
+  return pc;
+}
+
 }  // namespace
 
 BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
@@ -163,16 +268,7 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
   int max_envs = max_physics_envs;
   for (int n : o.policy_envs) max_envs = std::max(max_envs, n);
   std::unique_ptr<MujocoPool> pool;  // MuJoCo's mjData, allocated once for every scene
-  // bytes per env: of the policy-step engine at its largest N, else of the largest physics engine
-  int bytes_envs = 0;
-  bool bytes_policy = false;
-  auto take_bytes = [&](const sim::Engine& e, bool policy) {
-    if ((policy && !bytes_policy) || (policy == bytes_policy && e.num_envs() >= bytes_envs)) {
-      rep.herd_bytes_per_env = e.bytes_per_env();
-      rep.herd_bytes_envs = bytes_envs = e.num_envs();
-      rep.herd_bytes_policy = bytes_policy = policy;
-    }
-  };
+  BytesPerEnv bytes;
 
   for (BenchScene scene : o.scenes) {
     const BenchWorkload w = make_bench_workload(m, scene, o, max_envs);
@@ -184,98 +280,28 @@ BenchReport run_bench(const sim::Model& m, const BenchOptions& o, bool quick,
       pool = std::make_unique<MujocoPool>(mjm.get(), max_physics_envs);
       rep.mujoco_bytes_per_env = mujoco_bytes_per_env(pool->data(0));
     }
-
-    for (int n : o.envs) {
+    const SceneSetup sc{w, ms, mjm.get(), mj_protos, herd_protos};
+    for (int n : o.envs)
       for (int t : o.threads) {
-        // both engines start every cell from their settled prototypes
-        MujocoBenchEnvs mj(ms, mjm.get(), w, mj_protos, *pool, n);
-        // physics steps in Engine::step calls of `decimation` steps (a target is held that long)
-        HerdBenchEnvs herd(m, w, herd_protos, n, t, o.decimation, false);
-        take_bytes(herd.engine(), false);
-        // calibration (and warm-up: Herd's reset cleared its warm start)
-        BenchCell hc, mc;
-        hc.engine = "herd";
-        mc.engine = "mujoco";
-        hc.scene = mc.scene = scene;
-        hc.envs = mc.envs = n;
-        hc.threads = mc.threads = t;
-        const int hcalls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
-        hc.steps_per_env = hcalls * o.decimation;
-        mc.steps_per_env = steps_per_rep(o, mj.run(1, t), n);
-        double hcon = 0.0, mcon = 0.0;
-        // repetitions alternate which engine goes first; an engine past the cell budget stops
-        double hsum = 0.0, msum = 0.0;
-        for (int r = 0; r < o.repeats; ++r) {
-          for (int side = 0; side < 2; ++side) {
-            if ((side == 0) == (r % 2 == 0)) {
-              if (r > 0 && hsum > o.cell_budget) continue;
-              hc.reps.push_back(herd.run(hcalls, false));
-              hsum += hc.reps.back().wall_s;
-              hcon += herd.contacts_per_env();
-            } else {
-              if (r > 0 && msum > o.cell_budget) continue;
-              mc.reps.push_back(mj.run(mc.steps_per_env, t));
-              msum += mc.reps.back().wall_s;
-              mcon += mj.contacts_per_env();
-            }
-          }
-        }
-        hc.contacts_per_env = hcon / double(hc.reps.size());
-        mc.contacts_per_env = mcon / double(mc.reps.size());
-        hc.base_z_mean = herd.base_z_mean();
-        mc.base_z_mean = mj.base_z_mean();
-        mc.warnings = mj.warnings();
+        const auto [hc, mc] = measure_cell(m, o, sc, *pool, scene, n, t, bytes, rep);
         say(cell_line(hc, mc));
         rep.cells.push_back(hc);
         rep.cells.push_back(mc);
       }
-    }
-
-    // one profiled repetition of the physics at the largest N, one thread
     if (o.profile) {
-      const int n = max_physics_envs;
-      HerdBenchEnvs herd(m, w, herd_protos, n, 1, o.decimation, false, true);
-      const int calls = (steps_per_rep(o, herd.run(1, false), n) + o.decimation - 1) / o.decimation;
-      herd.engine().clear_profile();
-      const BenchTiming t = herd.run(calls, false);
-      const sim::EngineProfile p = herd.engine().profile();
-      BenchProfileCell pc;
-      pc.scene = scene;
-      pc.envs = n;
-      pc.env_steps = t.env_steps;
-      pc.stages = {{"actuation", p.actuation}, {"kinematics", p.kinematics}, {"contacts", p.contacts},
-                   {"mass", p.mass},           {"bias", p.bias},             {"solve", p.solve},
-                   {"integrate", p.integrate}, {"outputs", p.outputs}};
-      pc.fcl_calls = p.fcl_calls;
-      say(std::string(bench_scene_name(scene)) + ": profiled " + std::to_string(t.env_steps) + " env steps");
-      rep.profile.push_back(pc);
+      rep.profile.push_back(profile_scene(m, o, sc, scene, max_physics_envs));
+      say(std::string(bench_scene_name(scene)) + ": profiled " + std::to_string(rep.profile.back().env_steps) + " env steps");
     }
-
     // the policy step on the scenes with contacts
     if (!w.contacts) continue;
-    for (int n : o.policy_envs) {
+    for (int n : o.policy_envs)
       for (int t : o.threads) {
-        HerdBenchEnvs herd(m, w, herd_protos, n, t, o.decimation, true);
-        take_bytes(herd.engine(), true);
-        BenchPolicyCell pc;
-        pc.scene = scene;
-        pc.envs = n;
-        pc.threads = t;
-        // calibration and warm-up; --steps counts physics steps, a policy step is `decimation` of them
-        const BenchTiming cal = herd.run(1, true);
-        pc.steps_per_env = o.steps > 0 ? std::max(1, o.steps / o.decimation) : steps_per_rep(o, cal, n);
-        double sum = 0.0;
-        for (int r = 0; r < o.repeats && (r == 0 || sum <= o.cell_budget); ++r) {
-          pc.reps.push_back(herd.run(pc.steps_per_env, true));
-          sum += pc.reps.back().wall_s;
-        }
+        rep.policy.push_back(measure_policy(m, o, sc, scene, n, t, bytes, rep));
         char buf[160];
         std::snprintf(buf, sizeof buf, "%-12s envs %6d threads %d: herd policy step %12.0f env steps/s",
-                      bench_scene_name(scene), n, t, pc.env_steps_per_s());
+                      bench_scene_name(scene), n, t, rep.policy.back().env_steps_per_s());
         say(buf);
-        rep.policy.push_back(pc);
       }
-    }
   }
   rep.ratios = bench_ratios(rep.cells);
   rep.seconds = wall_seconds() - t0;
