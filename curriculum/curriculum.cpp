@@ -144,7 +144,7 @@ TaskStats::Raw read_stats(Reader& rd) {
 
 void validate(const CurriculumConfig& c, const TaskSpace& space) {
   StrategyConfig s;
-  s.kind = strategy_from_name(c.strategy);
+  s.kind = strategy_from_name(c.method);
   s.beta = c.beta;
   s.floor = c.floor;
   s.sc = c.sc;
@@ -167,7 +167,7 @@ Curriculum::Curriculum(TaskSpace space, CurriculumConfig config)
       reward_(validated_num_tasks(space_, config_), config_.estimator),
       gae_(space_.num_tasks(), config_.estimator),
       rng_(config_.seed) {
-  strategy_.kind = strategy_from_name(config_.strategy);
+  strategy_.kind = strategy_from_name(config_.method);
   strategy_.beta = config_.beta;
   strategy_.floor = config_.floor;
   strategy_.sc = config_.sc;
@@ -243,7 +243,7 @@ std::vector<std::uint8_t> Curriculum::save_state() const {
   Writer w;
   w.out.insert(w.out.end(), kMagic, kMagic + 8);
   w.u64(kStateVersion);
-  w.str(config_.strategy);
+  w.str(config_.method);
   w.u64(static_cast<std::uint64_t>(space_.num_tasks()));
   w.u64(space_.fingerprint());
   w.str(estimator_name(config_.estimator.kind));
@@ -279,7 +279,7 @@ void Curriculum::load_state(const std::vector<std::uint8_t>& blob) {
     rd.fail("version " + std::to_string(version) + " is not supported (this build reads version " +
             std::to_string(kStateVersion) + ")");
   const std::string strategy = rd.str("strategy");
-  if (strategy != config_.strategy) rd.fail("saved with strategy '" + strategy + "', this curriculum is '" + config_.strategy + "'");
+  if (strategy != config_.method) rd.fail("saved with strategy '" + strategy + "', this curriculum is '" + config_.method + "'");
   const std::uint64_t n = rd.u64("task count");
   if (n != static_cast<std::uint64_t>(space_.num_tasks()))
     rd.fail("saved for " + std::to_string(n) + " tasks, this task space has " + std::to_string(space_.num_tasks()));

@@ -25,7 +25,7 @@ namespace curriculum {
 
 // the defaults are the bandit measurements' choice (curriculum/README.md, "Defaults")
 struct CurriculumConfig {
-  std::string strategy = "lp";  // lp | alp | plr | lrpc | sc | uniform
+  std::string method = "lp";  // lp | alp | plr | lrpc | sc | uniform
   double beta = 1.0;            // softmax temperature (units of the score: episodic reward for lp/alp/lrpc)
   double floor = 0.1;           // probability mass mixed in uniformly, so no task starves
   int stage_length = 5;         // PPO iterations per curriculum stage

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "terrain/generators.h"
 
@@ -109,7 +110,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
 
 template <class V>
 void visit(V& v, curriculum::CurriculumConfig& c) {
-  v.field("method", c.strategy);  // lp | alp | plr | lrpc | sc | uniform ("strategy" is read as an alias)
+  v.field("method", c.method);  // lp | alp | plr | lrpc | sc | uniform
   v.field("beta", c.beta);
   v.field("floor", c.floor);
   v.field("stage_length", c.stage_length);
@@ -185,6 +186,9 @@ void visit(V& v, TrainConfig& c) {
 
 // ---- reading ----
 
+// keys of older configs and their names now: reading an old one is an error naming the new one
+const std::pair<const char*, const char*> kRenamedKeys[] = {{"curriculum.strategy", "curriculum.method"}};
+
 std::string scalar_text(const YAML::Node& n) {
   if (n.IsScalar()) return n.Scalar();
   YAML::Emitter e;
@@ -223,11 +227,14 @@ class Reader {
     stack_.pop_back();
   }
 
-  // the keys of the current map that no field consumed
+  // the keys of the current map that no field consumed; a renamed key names its new name
   void check_unknown() const {
     for (const auto& kv : stack_.back()) {
-      const std::string k = kv.first.as<std::string>();
-      if (!used_.back().count(k)) throw std::invalid_argument(where(path(k)) + ": unknown key '" + path(k) + "'");
+      const std::string k = kv.first.as<std::string>(), p = path(k);
+      if (used_.back().count(k)) continue;
+      for (const auto& [old_key, new_key] : kRenamedKeys)
+        if (p == old_key) throw std::invalid_argument(where(p) + ": key '" + p + "' was renamed to '" + new_key + "'");
+      throw std::invalid_argument(where(p) + ": unknown key '" + p + "'");
     }
   }
 
@@ -381,27 +388,6 @@ std::string apply_override(YAML::Node& root, const std::string& ov) {
   return key;
 }
 
-// curriculum.strategy, the old name of curriculum.method, becomes curriculum.method; an override of
-// either wins over the file; both set to different values at the same level is an error
-void rename_strategy_key(YAML::Node& root, const std::string& source, const std::set<std::string>& override_keys) {
-  if (!root["curriculum"] || !root["curriculum"].IsMap()) return;
-  YAML::Node cur = root["curriculum"];
-  if (!cur["strategy"]) return;
-  const YAML::Node old_value = cur["strategy"];
-  if (cur["method"]) {
-    const bool old_ov = override_keys.count("curriculum.strategy") > 0;
-    const bool new_ov = override_keys.count("curriculum.method") > 0;
-    if (old_ov == new_ov && scalar_text(cur["method"]) != scalar_text(old_value))
-      throw std::invalid_argument(source + ": curriculum.method = '" + scalar_text(cur["method"]) +
-                                  "' and curriculum.strategy (its old name) = '" + scalar_text(old_value) +
-                                  "' disagree: give curriculum.method only");
-    if (old_ov && !new_ov) cur["method"] = YAML::Clone(old_value);
-  } else {
-    cur["method"] = YAML::Clone(old_value);
-  }
-  cur.remove("strategy");
-}
-
 }  // namespace
 
 TrainConfig parse_train_config(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
@@ -415,7 +401,6 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   if (!root.IsMap()) throw std::invalid_argument(source + ": the config must be a map of keys");
   std::set<std::string> keys;
   for (const auto& ov : overrides) keys.insert(apply_override(root, ov));
-  rename_strategy_key(root, source, keys);
   TrainConfig c;
   Reader r(root, source, keys);
   visit(r, c);
@@ -475,9 +460,9 @@ void validate(const TrainConfig& c) {
           "appears twice");
   }
   try {
-    curriculum::strategy_from_name(c.curriculum.strategy);
+    curriculum::strategy_from_name(c.curriculum.method);
   } catch (const std::exception& e) {
-    req(false, "curriculum.method", "'" + c.curriculum.strategy + "'", e.what());
+    req(false, "curriculum.method", "'" + c.curriculum.method + "'", e.what());
   }
   rl::validate(c.env);
   rl::validate(c.ppo);

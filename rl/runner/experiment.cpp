@@ -207,7 +207,7 @@ ExperimentRun grid_run(const TrainConfig& cfg, const fs::path& root, const nlohm
                        size_t k, size_t total) {
   std::ostream* out = o.out;
   ExperimentRun r;
-  r.method = cfg.curriculum.strategy;
+  r.method = cfg.curriculum.method;
   r.seed = cfg.seed;
   r.iterations = cfg.max_iterations;
   const fs::path run_dir = root / cfg.run_name;

@@ -19,7 +19,7 @@ TaskSpace ladder_space() {
 
 CurriculumConfig config(const std::string& strategy, std::uint64_t seed) {
   CurriculumConfig c;  // the README's defaults
-  c.strategy = strategy;
+  c.method = strategy;
   c.seed = seed;
   return c;
 }

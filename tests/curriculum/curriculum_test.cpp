@@ -11,7 +11,7 @@ using namespace curriculum;
 namespace {
 CurriculumConfig config(const std::string& strategy, int stage_length = 2) {
   CurriculumConfig c;
-  c.strategy = strategy;
+  c.method = strategy;
   c.beta = 0.5;
   c.floor = 0.1;
   c.stage_length = stage_length;

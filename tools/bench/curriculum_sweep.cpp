@@ -109,7 +109,7 @@ std::string describe(const CurriculumConfig& c) {
     std::snprintf(est, sizeof est, "window %d", c.estimator.window);
   else
     std::snprintf(est, sizeof est, "mean");
-  std::snprintf(buf, sizeof buf, "%s b=%g f=%g L=%d %s %s", c.strategy.c_str(), c.beta, c.floor, c.stage_length, est,
+  std::snprintf(buf, sizeof buf, "%s b=%g f=%g L=%d %s %s", c.method.c_str(), c.beta, c.floor, c.stage_length, est,
                 unsampled_name(c.estimator.unsampled));
   return buf;
 }
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
       for (const char* s : {"lp", "alp", "plr", "lrpc", "uniform", "sc"}) {
         if (std::string(s) == "sc" && !sc.space.has_dim("vx")) continue;
         CurriculumConfig c = defaults;
-        c.strategy = s;
+        c.method = s;
         print(describe(c), run(sc, c, seeds));
       }
     }

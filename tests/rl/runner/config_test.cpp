@@ -27,7 +27,7 @@ TEST(Config, FlatTaskIsExperimentA) {
   EXPECT_FALSE(c.env.height_scan);
   EXPECT_EQ(c.ppo.actor_hidden, (std::vector<int>{128, 128, 128}));
   EXPECT_EQ(c.ppo.critic_hidden, (std::vector<int>{128, 128, 128}));
-  EXPECT_EQ(c.curriculum.strategy, "uniform");
+  EXPECT_EQ(c.curriculum.method, "uniform");
   const curriculum::TaskSpace space(rl::task_space_config(c.tasks));
   ASSERT_EQ(space.num_tasks(), 8);
   ASSERT_EQ(space.num_dims(), 1);
@@ -115,20 +115,20 @@ TEST(Config, DottedOverrides) {
 TEST(Config, YamlRoundTrip) {
   rl::TrainConfig c = rl::parse_train_config("", "my.yaml",
                                              {"env.rewards.undesired_contacts=0.1", "ppo.learning_rate=0.000123456789",
-                                              "run_name=abc", "curriculum.strategy=lp"});
+                                              "run_name=abc", "curriculum.method=lp"});
   const std::string y = rl::to_yaml(c);
   const rl::TrainConfig d = rl::parse_train_config(y, "resolved.yaml");
   EXPECT_EQ(rl::to_yaml(d), y);
   EXPECT_DOUBLE_EQ(d.ppo.learning_rate, 0.000123456789);
   EXPECT_EQ(d.run_name, "abc");
-  EXPECT_EQ(d.curriculum.strategy, "lp");
+  EXPECT_EQ(d.curriculum.method, "lp");
 }
 
 // the experiment tasks of SPEC §5 and the curriculum method as a config value
 TEST(Config, ExperimentTasksAreSpec5) {
   const rl::TrainConfig a = rl::load_train_config(rl::task_config_path("exp_a_flat"));
   EXPECT_EQ(a.experiment_name, "exp_a_flat");
-  EXPECT_EQ(a.curriculum.strategy, "lp");
+  EXPECT_EQ(a.curriculum.method, "lp");
   EXPECT_EQ(curriculum::TaskSpace(rl::task_space_config(a.tasks)).num_tasks(), 8);
   const rl::TrainConfig b = rl::load_train_config(rl::task_config_path("exp_b_terrains"));
   const curriculum::TaskSpace sb(rl::task_space_config(b.tasks));
@@ -150,24 +150,37 @@ TEST(Config, ExperimentTasksAreSpec5) {
   EXPECT_EQ(rl::task_terrain_keys(c.tasks).size(), 20u);
 }
 
-TEST(Config, CurriculumMethodKeyAndItsOldName) {
-  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: alp\n", "my.yaml").curriculum.strategy, "alp");
-  EXPECT_EQ(rl::parse_train_config("", "my.yaml", {"curriculum.method=plr"}).curriculum.strategy, "plr");
-  // the old key is read as the new one; an override of either wins over the file
-  EXPECT_EQ(rl::parse_train_config("curriculum:\n  strategy: lrpc\n", "my.yaml").curriculum.strategy, "lrpc");
-  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: lp\n", "my.yaml", {"curriculum.strategy=sc"}).curriculum.strategy,
-            "sc");
-  EXPECT_EQ(rl::parse_train_config("curriculum:\n  strategy: lp\n", "my.yaml", {"curriculum.method=sc"}).curriculum.strategy,
-            "sc");
-  std::string m = error_of("curriculum:\n  method: lp\n  strategy: alp\n");
-  EXPECT_NE(m.find("disagree"), std::string::npos) << m;
-  m = error_of("", {"curriculum.method=lp-acrl"});
+TEST(Config, CurriculumMethodKey) {
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: alp\n", "my.yaml").curriculum.method, "alp");
+  EXPECT_EQ(rl::parse_train_config("", "my.yaml", {"curriculum.method=plr"}).curriculum.method, "plr");
+  EXPECT_EQ(rl::parse_train_config("curriculum:\n  method: lp\n", "my.yaml", {"curriculum.method=sc"}).curriculum.method, "sc");
+  std::string m = error_of("", {"curriculum.method=lp-acrl"});
   EXPECT_NE(m.find("curriculum.method"), std::string::npos) << m;
   EXPECT_NE(m.find("lp-acrl"), std::string::npos) << m;
-  // the resolved config writes the new key
-  const std::string y = rl::to_yaml(rl::parse_train_config("curriculum:\n  strategy: alp\n", "my.yaml"));
+  const std::string y = rl::to_yaml(rl::parse_train_config("curriculum:\n  method: alp\n", "my.yaml"));
   EXPECT_NE(y.find("method: \"alp\""), std::string::npos) << y;
   EXPECT_EQ(y.find("strategy"), std::string::npos) << y;
+}
+
+// the old name of curriculum.method is an error naming the file or override, the key and the new key
+TEST(Config, OldStrategyKeyIsAnErrorNamingTheNewKey) {
+  const std::string renamed = "key 'curriculum.strategy' was renamed to 'curriculum.method'";
+  for (const char* yaml : {"curriculum:\n  strategy: lrpc\n", "curriculum:\n  method: lp\n  strategy: lp\n"}) {
+    const std::string m = error_of(yaml);
+    EXPECT_EQ(m, "my.yaml: " + renamed) << yaml;
+  }
+  EXPECT_EQ(error_of("curriculum:\n  method: lp\n", {"curriculum.strategy=sc"}), "override 'curriculum.strategy': " + renamed);
+  // a file on disk: the error names its path
+  const std::string path = testing::TempDir() + "/herd_config_old_key.yaml";
+  std::ofstream(path) << "num_envs: 8\ncurriculum:\n  strategy: uniform\n";
+  try {
+    rl::load_train_config(path);
+    FAIL() << "curriculum.strategy was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": " + renamed);
+  }
+  // elsewhere a key named strategy is just unknown
+  EXPECT_EQ(error_of("ppo:\n  strategy: lp\n"), "my.yaml: unknown key 'ppo.strategy'");
 }
 
 TEST(Config, TerrainLevelsAreADimension) {

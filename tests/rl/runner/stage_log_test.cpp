@@ -50,7 +50,7 @@ curriculum::Curriculum two_task_curriculum() {
   curriculum::TaskSpaceConfig sc;
   sc.dims.push_back({"vx", curriculum::DimKind::Continuous, {}, 0.0, 1.0, 2});
   curriculum::CurriculumConfig cc;
-  cc.strategy = "lp";
+  cc.method = "lp";
   cc.stage_length = 1;
   return curriculum::Curriculum(curriculum::TaskSpace(sc), cc);
 }

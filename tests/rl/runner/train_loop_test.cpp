@@ -23,7 +23,7 @@ rl::TrainConfig tiny() {
                                 {"num_envs=4", "num_threads=1", "max_iterations=2", "save_interval=1",
                                  "env.episode_length_s=0.3", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2",
                                  "ppo.num_learning_epochs=2", "ppo.actor_hidden=[16,16]", "ppo.critic_hidden=[16,16]",
-                                 "curriculum.strategy=lp", "curriculum.stage_length=1",
+                                 "curriculum.method=lp", "curriculum.stage_length=1",
                                  "init_at_random_ep_len=false"});
 }
 
@@ -138,7 +138,7 @@ TEST(TrainLoop, RunFolderContents) {
 // follows them (softmax of S / beta with the floor)
 TEST(TrainLoop, PlrReceivesAbsGaeScores) {
   rl::TrainConfig cfg = tiny();
-  cfg.curriculum.strategy = "plr";
+  cfg.curriculum.method = "plr";
   cfg.curriculum.floor = 0.0;
   cfg.curriculum.plr.prioritization = "softmax";  // the paper's form, checked below
   rl::Trainer tr(cfg);
@@ -224,7 +224,7 @@ TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
 // the stage log included
 TEST(TrainLoop, PlrResumeEqualsAnUninterruptedRun) {
   rl::TrainConfig cfg = tiny();
-  cfg.curriculum.strategy = "plr";
+  cfg.curriculum.method = "plr";
   const std::string ckpt = testing::TempDir() + "/herd_resume_plr.ckpt";
   rl::Trainer a(cfg);
   a.iterate();  // mid-episode: the |GAE| sums and trackers are open
