@@ -40,3 +40,15 @@ endforeach()
 # the checker must name every planted violation of a fixture tree and accept its allowed includes
 add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule
          -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule_detects.cmake)
+
+# docs/examples/train_flat.cpp, quoted by the README's "Herd as a library": built, run with tiny
+# settings, and compared with the README's block (the comparison must reject a block that differs)
+add_executable(example_train_flat ${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp)
+target_link_libraries(example_train_flat PRIVATE herd_runner)
+add_test(NAME example_train_flat COMMAND example_train_flat ${CMAKE_CURRENT_BINARY_DIR}/example_train_flat_run
+         num_envs=16 max_iterations=2 num_threads=1 env.episode_length_s=1 ppo.num_mini_batches=2)
+add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_SOURCE_DIR}/README.md
+         -DEXAMPLE=${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+add_test(NAME readme_example_detects COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/readme_example/README.md
+         -DEXAMPLE=${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+set_tests_properties(readme_example_detects PROPERTIES PASS_REGULAR_EXPRESSION "the README's block differs from")
