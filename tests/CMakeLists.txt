@@ -19,7 +19,7 @@ add_test(NAME include_rule COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -
 # every tests/<module>/**/<name>_test.cpp is one executable, named <module>_<path>_<name>;
 # tests may use every module (and MuJoCo, the reference)
 set(HERD_TEST_LIBS mujoco::mujoco nlohmann_json::nlohmann_json fmt::fmt yaml-cpp PNG::PNG herd_eigen)
-foreach(lib herd_base herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_tools_support)
+foreach(lib herd_base herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_runner herd_tools_support)
   if(TARGET ${lib})
     list(APPEND HERD_TEST_LIBS ${lib})
   endif()
@@ -37,6 +37,18 @@ foreach(module base sim robot terrain curriculum rl tools)
   endforeach()
 endforeach()
 
-# the checker must reject a tree with a planted violation
-add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake)
-set_tests_properties(include_rule_detects PROPERTIES WILL_FAIL TRUE)
+# the checker must name every planted violation of a fixture tree and accept its allowed includes
+add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule
+         -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/include_rule.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/include_rule_detects.cmake)
+
+# docs/examples/train_flat.cpp, quoted by the README's "Herd as a library": built, run with tiny
+# settings, and compared with the README's block (the comparison must reject a block that differs)
+add_executable(example_train_flat ${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp)
+target_link_libraries(example_train_flat PRIVATE herd_runner)
+add_test(NAME example_train_flat COMMAND example_train_flat ${CMAKE_CURRENT_BINARY_DIR}/example_train_flat_run
+         num_envs=16 max_iterations=2 num_threads=1 env.episode_length_s=1 ppo.num_mini_batches=2)
+add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_SOURCE_DIR}/README.md
+         -DEXAMPLE=${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+add_test(NAME readme_example_detects COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/readme_example/README.md
+         -DEXAMPLE=${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+set_tests_properties(readme_example_detects PROPERTIES PASS_REGULAR_EXPRESSION "the README's block differs from")

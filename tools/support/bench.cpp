@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "base/format.h"
+#include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
-#include "tools/support/rollout.h"
 
 namespace tools {
 
@@ -147,7 +147,7 @@ BenchWorkload make_bench_workload(const sim::Model& m, BenchScene scene, const B
       s.x = u(rng);
       s.y = u(rng);
     }
-    s.z = footprint_ground(w.field, s.x, s.y);
+    s.z = rl::footprint_ground(w.field, s.x, s.y);
     w.spawns.push_back(s);
   }
 

@@ -1,5 +1,5 @@
 // Per-stage training logs and PLR's per-episode |GAE| (see stage_log.h).
-#include "tools/support/stage_log.h"
+#include "rl/runner/stage_log.h"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 
 #include "base/format.h"
 
-namespace tools {
+namespace rl {
 
 namespace {
 
@@ -241,4 +241,4 @@ void StageLog::load_state(const std::string& blob) {
   last_episodes_ = long(last[1]);
 }
 
-}  // namespace tools
+}  // namespace rl
