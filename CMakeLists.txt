@@ -79,7 +79,7 @@ get_target_property(HERD_EIGEN_INC Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_library(herd_eigen INTERFACE)
 target_include_directories(herd_eigen SYSTEM INTERFACE ${HERD_EIGEN_INC})
 
-# where the workplace's shared/ folder sits (tests that need it skip when it is absent)
+# where the shared/ folder beside the checkout sits (the upstream ANYmal D; tests that need it skip when it is absent)
 set(HERD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
 # modules, bottom-up; see README "Modules and the include rule"
