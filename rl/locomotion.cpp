@@ -215,10 +215,12 @@ struct LocomotionImpl {
     // a state that is not finite ends the episode as a fall (reported through the trace)
     const bool finite = std::isfinite(total) && std::isfinite(q[2]);
     const bool terminated = phys.base_force(e) > cfg.base_contact_threshold || !finite;
-    const double given = finite ? (cfg.only_positive_rewards ? std::max(total, 0.0) : total) : 0.0;
+    // the reward as handed out: 0 for a non-finite step, clipped at 0 under only_positive_rewards
+    auto handed = [&](double x) { return finite ? (cfg.only_positive_rewards ? std::max(x, 0.0) : x) : 0.0; };
+    const double given = handed(total);
     rew[e] = float(given);
     b.reward_sum += given;
-    const double given_full = finite ? (cfg.only_positive_rewards ? std::max(full, 0.0) : full) : 0.0;
+    const double given_full = handed(full);
     rew_full[e] = given_full;
     b.full_weight_sum += given_full;
     term[e] = terminated;
