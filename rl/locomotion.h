@@ -117,6 +117,9 @@ struct LocomotionConfig {
   // start 1 (the default) is off. The trainer sets k each iteration (penalty_scale below).
   double penalty_scale_start = 1.0;
   double penalty_scale_rate = 1.0;
+  // the per-episode score the curricula read, always at penalty_scale 1: "reward" (every term, the
+  // paper's episodic reward) or "tracking" (the two velocity-tracking terms, docs/recipe.md#curriculum-signal)
+  std::string curriculum_signal = "reward";
   // the stepper behind rl::Physics: "engine" (sim::Engine, SIMD lanes, one lane = one env) or
   // "scalar" (sim::step<float> per env, the reference the engine equals bit for bit)
   std::string physics = "engine";
@@ -178,7 +181,8 @@ struct RewardInput {
   double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
 // out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms);
-// full_weight (optional) gets the step's total at penalty_scale 1, summed in term order
+// full_weight (optional) gets the step's curriculum signal at penalty_scale 1 (env.curriculum_signal's
+// terms), summed in term order
 void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt,
                   std::array<double, kNumRewardTerms>& out, double* full_weight = nullptr);
 // each foot sphere's centre (world) and |v_xy| of it, LF, RF, LH, RH (foot_geoms,
@@ -234,7 +238,7 @@ struct EpisodeRecord {
   int length = 0;                  // policy steps
   bool terminated = false, time_out = false;
   double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
-  double full_weight_reward = 0.0; // the same sum at penalty_scale 1: the reward evaluation and the curricula read
+  double full_weight_reward = 0.0; // the curricula's score: env.curriculum_signal's terms at penalty_scale 1 (same clip)
   bool partial = false;            // started mid-way by randomize_episode_lengths (init_at_random_ep_len)
   std::array<double, kNumRewardTerms> terms{};
   std::array<double, 3> command{};
@@ -278,7 +282,7 @@ class Locomotion {
 
   const float* observations() const;   // num_obs x N
   const float* rewards() const;        // N
-  const double* full_weight_rewards() const;  // N: the last step's rewards at penalty_scale 1 (same clip)
+  const double* full_weight_rewards() const;  // N: the last step's curriculum signal at penalty_scale 1 (same clip)
   const uint8_t* dones() const;        // N
   const uint8_t* time_outs() const;    // N
   const std::vector<EpisodeRecord>& finished() const;  // episodes that ended in the last step

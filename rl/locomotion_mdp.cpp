@@ -52,6 +52,8 @@ void validate(const LocomotionConfig& c) {
           "penalty_scale_rate", c.penalty_scale_rate, "must be in (0, 1]");
   if (c.air_time_mode != "policy_step" && c.air_time_mode != "physics_step")
     throw std::invalid_argument("env.air_time_mode = '" + c.air_time_mode + "': must be 'policy_step' or 'physics_step'");
+  if (c.curriculum_signal != "reward" && c.curriculum_signal != "tracking")
+    throw std::invalid_argument("env.curriculum_signal = '" + c.curriculum_signal + "': must be 'reward' or 'tracking'");
   if (c.physics != "engine" && c.physics != "scalar")
     throw std::invalid_argument("env.physics = '" + c.physics + "': must be 'engine' or 'scalar'");
   const RewardWeights& w = c.rewards;
@@ -125,11 +127,13 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kFeetSlide] = -w.feet_slide * in.feet_slide;
   out[kFootClearance] = w.foot_clearance * std::exp(-in.foot_clearance / c.foot_clearance_std);
   // every term but the two tracking terms is a cost under the curriculum factor
+  const bool tracking_only = c.curriculum_signal == "tracking";
   double full = 0.0;
   for (int k = 0; k < kNumRewardTerms; ++k) {
     out[k] *= dt;
-    full += out[k];
-    if (k != kTrackLinVelXy && k != kTrackAngVelZ) out[k] *= in.penalty_scale;
+    const bool tracking = k == kTrackLinVelXy || k == kTrackAngVelZ;
+    if (tracking || !tracking_only) full += out[k];
+    if (!tracking) out[k] *= in.penalty_scale;
   }
   if (full_weight) *full_weight = full;
 }

@@ -68,6 +68,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("random_yaw", c.random_yaw);
   v.field("only_positive_rewards", c.only_positive_rewards);
   v.field("penalty_scale_start", c.penalty_scale_start);
+  v.field("curriculum_signal", c.curriculum_signal);
   v.field("penalty_scale_rate", c.penalty_scale_rate);
   v.field("physics", c.physics);
   v.section("rewards", [&] {

@@ -168,6 +168,45 @@ TEST(LocomotionMdp, PenaltyScaleMultipliesTheCostTermsOnly) {
   }
 }
 
+// the curricula's signal: every term at full weight ("reward"), or the two tracking terms ("tracking")
+TEST(LocomotionMdp, CurriculumSignalIsTheRewardOrTheTrackingTermsAtFullWeight) {
+  rl::LocomotionConfig c;
+  c.rewards.flat_orientation = 5.0;
+  c.rewards.foot_clearance = 0.5;
+  rl::RewardInput in = zero_input();
+  in.command = {1.0, 0.0, 0.2};
+  in.lin_vel_b = {0.7, 0.1, 0.5};
+  in.ang_vel_b = {0.3, -0.4, 0.1};
+  in.gravity_b = {0.3, -0.4, -0.866};
+  in.joint_vel[11] = 2.0;
+  in.air_time_sum = -0.3;
+  in.penalty_scale = 0.25;
+  std::array<double, rl::kNumRewardTerms> out;
+  double reward = 0.0, tracking = 0.0;
+  rl::reward_terms(c, in, 0.02, out, &reward);
+  c.curriculum_signal = "tracking";
+  std::array<double, rl::kNumRewardTerms> out2;
+  rl::reward_terms(c, in, 0.02, out2, &tracking);
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) EXPECT_EQ(out[k], out2[k]) << rl::reward_term_name(k);  // PPO's terms
+  // at k = 0.25 the cost terms handed out are a quarter of their full weight
+  double full = 0.0;
+  for (int k = 0; k < rl::kNumRewardTerms; ++k) {
+    const bool kept = k == rl::kTrackLinVelXy || k == rl::kTrackAngVelZ;
+    full += kept ? out[k] : 4.0 * out[k];
+  }
+  EXPECT_NEAR(reward, full, 1e-12);
+  EXPECT_EQ(tracking, out[rl::kTrackLinVelXy] + out[rl::kTrackAngVelZ]);
+  EXPECT_GT(tracking, 0.0);
+  EXPECT_NE(reward, tracking);
+  c.curriculum_signal = "tracking_lin";
+  try {
+    rl::validate(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("env.curriculum_signal = 'tracking_lin'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LocomotionMdp, PenaltyScaleScheduleAndItsChecks) {
   rl::LocomotionConfig c;
   EXPECT_EQ(rl::penalty_scale(c, 0), 1.0);  // off by default
