@@ -1,10 +1,10 @@
-# rl: the locomotion task (uses sim, robot, terrain) and rl/ppo/ (uses nothing of Herd)
+# rl: the locomotion task (uses sim, robot, terrain) and rl/ppo/ (uses only base)
 file(GLOB HERD_RL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ppo/*.cpp)
 add_library(herd_rl STATIC ${HERD_RL_SOURCES})
 target_include_directories(herd_rl PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(herd_rl PUBLIC herd_eigen Threads::Threads)
+target_link_libraries(herd_rl PUBLIC herd_base herd_eigen)
 
-# threads: rl::ThreadPool splits the MLP products itself (std::thread), each part running Eigen's
+# threads: PPO cuts the MLP products into parts on the caller's base::ThreadPool, each part running Eigen's
 # sequential GEMM. Not OpenMP: -fopenmp in only some translation units would give two different
 # bodies of the same Eigen GEMM templates (an ODR violation across the statically linked modules),
 # and libgomp's spinning waits took the cores from other work (measured: README, rl/ppo threads).

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "base/thread_pool.h"
 #include "robot/anymal_d.h"
 #include "rl/locomotion_physics.h"
-#include "sim/thread_pool.h"
 #include "terrain/height_scan.h"
 
 namespace rl {
@@ -58,7 +58,8 @@ struct LocomotionImpl {
   uint64_t seed;
   bool air_policy_step;  // cfg.air_time_mode == "policy_step", read once
   double penalty_k = 1.0;  // the cost terms' curriculum factor (set by the trainer)
-  sim::ThreadPool pool;  // rewards, resets and observations per env
+  std::unique_ptr<base::ThreadPool> own_pool;  // without a given pool
+  base::ThreadPool& pool;  // the physics, rewards, resets and observations per env
   const sim::Model* model;
   std::array<int, 4> foot_geoms;                // LF, RF, LH, RH sphere geoms (feet_slide)
   std::vector<sim::Kinematics<double>> kin;     // per pool part: the feet_slide term's kinematics
@@ -72,12 +73,14 @@ struct LocomotionImpl {
   std::vector<StepTrace> traces;
   std::vector<EpisodeRecord> finished;
 
+  // given null: a pool of its own with `threads` threads
   LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
-                 uint64_t sd, TaskSource& src, int threads)
+                 uint64_t sd, TaskSource& src, base::ThreadPool* given, int threads)
       : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), seed(sd),
-        air_policy_step(c.air_time_mode == "policy_step"), pool(std::max(1, threads)), model(&m),
-        foot_geoms(robot::anymal_d_foot_geoms(m)), kin(size_t(pool.size()), sim::Kinematics<double>(m)),
-        phys(m, c, num_envs, threads, first_field(t).res()),
+        air_policy_step(c.air_time_mode == "policy_step"),
+        own_pool(given ? nullptr : std::make_unique<base::ThreadPool>(std::max(1, threads))),
+        pool(given ? *given : *own_pool), model(&m), foot_geoms(robot::anymal_d_foot_geoms(m)),
+        kin(size_t(pool.size()), sim::Kinematics<double>(m)), phys(m, c, num_envs, pool, first_field(t).res()),
         q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
         rew(num_envs), targets(size_t(num_envs) * kNumActions), rew_full(num_envs), done(num_envs), timeout(num_envs),
         term(num_envs), traces(num_envs) {
@@ -248,10 +251,17 @@ struct LocomotionImpl {
 };
 
 Locomotion::Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
+                       int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool) {
+  validate(c);
+  if (num_envs < 1) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": must be >= 1");
+  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, &pool, 1);
+}
+
+Locomotion::Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
                        int num_envs, uint64_t seed, TaskSource& source, int num_threads) {
   validate(c);
   if (num_envs < 1) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": must be >= 1");
-  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, num_threads);
+  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, nullptr, num_threads);
 }
 Locomotion::~Locomotion() = default;
 

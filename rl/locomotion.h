@@ -29,6 +29,10 @@
 #include "sim/model.h"
 #include "terrain/layout.h"
 
+namespace base {
+class ThreadPool;
+}
+
 namespace rl {
 
 // weights of SPEC §4's reward terms (the paper's); each term = weight * definition * policy dt
@@ -256,8 +260,11 @@ struct LocomotionImpl;
 
 class Locomotion {
  public:
-  // the TaskSource must outlive the task; terrain must hold every task's terrain key.
-  // num_threads: env stepping threads (results do not depend on it)
+  // the TaskSource and pool must outlive the task; terrain must hold every task's terrain key. The
+  // envs are stepped, scored, reset and observed on pool (results do not depend on its size)
+  Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
+             int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool);
+  // as above on a pool of the task's own with num_threads threads (tests, small tools)
   Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
              int num_envs, uint64_t seed, TaskSource& source, int num_threads = 1);
   ~Locomotion();

@@ -1,6 +1,6 @@
 // rl::Physics on one of two steppers (LocomotionConfig::physics):
 //   engine  sim::Engine: SIMD blocks of envs (one lane = one env), decimation and threads inside;
-//   scalar  sim::step<float>'s stages per env over a sim::ThreadPool by its fixed partition, per-part
+//   scalar  sim::step<float>'s stages per env over a base::ThreadPool by its fixed partition, per-part
 //           scratch, per-env State, Params and outputs: the reference the engine equals bit for bit.
 #include "rl/locomotion_physics.h"
 
@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/thread_pool.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 #include "sim/engine.h"
 #include "sim/state.h"
 #include "sim/step.h"
-#include "sim/thread_pool.h"
 
 namespace rl {
 
@@ -39,7 +39,7 @@ struct PhysicsImpl {
   sim::ContactLayout layout;
   int n;
   double res;
-  sim::ThreadPool pool;
+  base::ThreadPool& pool;
   std::vector<sim::State<float>> state;
   std::vector<sim::Params<float>> prm;
   std::vector<const sim::Heightfield*> fields;
@@ -55,9 +55,8 @@ struct PhysicsImpl {
 
   static bool use_engine(const LocomotionConfig& c) { return c.physics == "engine"; }
 
-  PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, int threads, double field_res)
-      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res),
-        pool(use_engine(c) ? 1 : std::max(1, threads)) {
+  PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, base::ThreadPool& p, double field_res)
+      : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res), pool(p) {
     sp.dt = c.physics_dt;
     sim::check_sim_params(sp);
     leg_body.assign(model.nbody, 0);
@@ -69,9 +68,8 @@ struct PhysicsImpl {
       sim::EngineConfig ec;
       ec.sim = sp;
       ec.decimation = c.decimation;
-      ec.threads = std::max(1, threads);
       ec.foot_contact_threshold = c.foot_contact_threshold;
-      eng = std::make_unique<sim::Engine>(model, ec, num_envs, field_res);
+      eng = std::make_unique<sim::Engine>(model, ec, num_envs, field_res, pool);
       if (eng->num_feet() != 4)
         throw std::invalid_argument("rl::Physics: the engine has " + std::to_string(eng->num_feet()) + " feet, not 4");
       fields.assign(n, nullptr);
@@ -142,9 +140,9 @@ struct PhysicsImpl {
   }
 };
 
-Physics::Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads, double field_res) {
+Physics::Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, base::ThreadPool& pool, double field_res) {
   if (m.njnt != 12) throw std::invalid_argument("rl::Physics: the model has " + std::to_string(m.njnt) + " joints, not 12");
-  impl_ = std::make_unique<PhysicsImpl>(m, c, num_envs, num_threads, field_res);
+  impl_ = std::make_unique<PhysicsImpl>(m, c, num_envs, pool, field_res);
 }
 Physics::~Physics() = default;
 

@@ -22,8 +22,9 @@ struct PhysicsImpl;
 
 class Physics {
  public:
-  // every field handed to set_field must have resolution field_res
-  Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, int num_threads, double field_res);
+  // every field handed to set_field must have resolution field_res; the envs are stepped on pool,
+  // which must outlive the physics
+  Physics(const sim::Model& m, const LocomotionConfig& c, int num_envs, base::ThreadPool& pool, double field_res);
   ~Physics();
   Physics(const Physics&) = delete;
   Physics& operator=(const Physics&) = delete;

@@ -9,11 +9,11 @@
 #include <string>
 
 #include "base/format.h"
+#include "base/thread_pool.h"
 #include "sim/aosoa.h"
 #include "sim/collision_lane.h"
 #include "sim/contact_solver.h"
 #include "sim/lane.h"
-#include "sim/thread_pool.h"
 
 namespace sim {
 
@@ -76,9 +76,10 @@ struct StageClock {
 };
 
 struct EngineImpl {
-  EngineImpl(const Model& model, const EngineConfig& c, int num_envs, double field_res)
+  // given null: a pool of its own with c.threads threads
+  EngineImpl(const Model& model, const EngineConfig& c, int num_envs, double field_res, base::ThreadPool* given)
       : m(model), cfg(c), lay(model, c.sim.contact), n(num_envs), nblock(block_count(num_envs)), res(field_res),
-        pool(c.threads) {
+        own_pool(given ? nullptr : std::make_unique<base::ThreadPool>(c.threads)), pool(given ? *given : *own_pool) {
     nfoot = int(lay.sphere_geoms.size());
     nscan = int(cfg.scan_points.size());
     const std::size_t N = std::size_t(nblock) * W;  // padded
@@ -107,7 +108,8 @@ struct EngineImpl {
   ContactLayout lay;
   int n, nblock, nfoot = 0, nscan = 0;
   double res;
-  ThreadPool pool;
+  std::unique_ptr<base::ThreadPool> own_pool;
+  base::ThreadPool& pool;
   std::vector<State<Lane>> state;
   std::vector<Params<Lane>> params;
   std::vector<const Heightfield*> field;  // per padded env
@@ -266,7 +268,13 @@ struct EngineImpl {
   }
 };
 
-Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res) {
+Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res)
+    : Engine(m, c, num_envs, field_res, nullptr) {}
+
+Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res, base::ThreadPool& pool)
+    : Engine(m, c, num_envs, field_res, &pool) {}
+
+Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res, base::ThreadPool* pool) {
   check_engine_config(c);
   if (num_envs < 1) throw std::invalid_argument("engine: num_envs = " + std::to_string(num_envs) + " (must be >= 1)");
   if (!(field_res > 0.0) || !std::isfinite(field_res))
@@ -274,7 +282,7 @@ Engine::Engine(const Model& m, const EngineConfig& c, int num_envs, double field
   if (m.nbody > 32)
     throw std::invalid_argument("engine: the model has " + std::to_string(m.nbody) +
                                 " bodies; the lane solver's path masks hold at most 32");
-  impl_ = std::make_unique<EngineImpl>(m, c, num_envs, field_res);
+  impl_ = std::make_unique<EngineImpl>(m, c, num_envs, field_res, pool);
 }
 Engine::~Engine() = default;
 

@@ -3,7 +3,7 @@
 //
 // Storage is AoSoA (sim/aosoa.h): ceil(N / W) blocks of State<Lane> / Params<Lane>; the last block
 // is padded with copies of a resting env whose lanes are computed and never read. Blocks are split
-// across a sim::ThreadPool by its fixed partition, and no lane reads another lane, so env i's result
+// across a base::ThreadPool by its fixed partition, and no lane reads another lane, so env i's result
 // does not depend on N, on its neighbours or on the thread count. Lane i of a block equals the scalar
 // float path (sim::step<float>) on env i bit for bit.
 //
@@ -24,12 +24,16 @@
 #include "sim/state.h"
 #include "sim/step.h"
 
+namespace base {
+class ThreadPool;
+}
+
 namespace sim {
 
 struct EngineConfig {
   SimParams sim;                       // dt, solver, contact detection, gravity, motor limits
   int decimation = 4;                  // physics steps per step() call (policy dt = decimation dt)
-  int threads = 1;                     // sim::ThreadPool parts (>= 1)
+  int threads = 1;                     // threads of the engine's own pool, without a given one (>= 1)
   double foot_contact_threshold = 1.0; // N: a foot is in contact when its sphere slots' force exceeds it
   bool contacts = true;                // false: no detection and no contact solve (benchmarks)
   bool profile = false;                // time every stage of step() (Engine::profile(); benchmarks)
@@ -60,7 +64,10 @@ struct EngineImpl;
 class Engine {
  public:
   // every field handed to set_field() must have resolution field_res (the collision scratch is
-  // sized for it); the feet are the Model's sphere geoms in geom order (ANYmal D: LF, RF, LH, RH)
+  // sized for it); the feet are the Model's sphere geoms in geom order (ANYmal D: LF, RF, LH, RH).
+  // The blocks are stepped on pool (it must outlive the engine; c.threads is not used)
+  Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res, base::ThreadPool& pool);
+  // as above on a pool of the engine's own with c.threads threads (tests, benchmarks)
   Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res);
   ~Engine();
   Engine(const Engine&) = delete;
@@ -120,6 +127,7 @@ class Engine {
   void clear_profile();
 
  private:
+  Engine(const Model& m, const EngineConfig& c, int num_envs, double field_res, base::ThreadPool* pool);
   std::unique_ptr<EngineImpl> impl_;
 };
 

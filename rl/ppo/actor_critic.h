@@ -43,6 +43,11 @@ class ActorCritic {
   const S* evaluate(const S* critic_obs, int b);
   // throws std::runtime_error when a std entry is not finite and > 0 (torch's Normal refuses it)
   void check_std() const;
+  // the parts both MLPs cut their batches into (Mlp::set_parts)
+  void set_parts(const Parts& parts) {
+    actor_.set_parts(parts);
+    critic_.set_parts(parts);
+  }
 
   int num_obs() const { return actor_.in_dim(); }
   int num_critic_obs() const { return critic_.in_dim(); }

@@ -58,7 +58,8 @@ struct PpoConfig {
     double mirror_loss_coeff = 0.0;
   } symmetry;
 
-  // threads of the MLP matrix products (rl::set_num_threads, process-wide); 0 leaves the setting alone.
+  // the parts PPO's work (MLP products, losses, minibatch copies) is cut into on the caller's pool;
+  // results depend on it; 0: one part per pool thread.
   // 1: faster in wall-clock time on this (shared, oversubscribed) machine; see herd_bench_ppo
   int num_threads = 1;
 };

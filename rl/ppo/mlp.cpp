@@ -1,21 +1,12 @@
 // Linear + ELU layers: forward keeps each layer's output; backward recovers elu' from it.
 #include "rl/ppo/mlp.h"
 
-#include "rl/ppo/parallel.h"
-
 #include <cmath>
 #include <utility>
 #include <stdexcept>
 #include <string>
 
 namespace rl {
-
-void set_num_threads(int n) {
-  if (n < 1) throw std::invalid_argument("rl::set_num_threads: n = " + std::to_string(n) + " must be >= 1");
-  ThreadPool::instance().set_threads(n);
-}
-
-int num_threads() { return ThreadPool::instance().threads(); }
 
 template <class S>
 Eigen::Index Mlp<S>::param_count(const std::vector<int>& sizes) {
@@ -56,10 +47,17 @@ void Mlp<S>::init_default(Rng& rng) {
 }
 
 template <class S>
+void Mlp<S>::set_parts(const Parts& parts) {
+  if (parts.count < 1) throw std::invalid_argument("rl::Mlp: " + std::to_string(parts.count) + " parts, must be >= 1");
+  parts_ = parts;
+  part_grads_ = MatX<S>::Zero(num_params_, parts.count - 1);
+}
+
+template <class S>
 const S* Mlp<S>::forward(const S* in, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::forward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
-  // each thread takes a range of samples (columns) through every layer: columns are independent
+  // each part takes a range of samples (columns) through every layer: columns are independent
   auto job = [&](int part, int parts) {
     int c0, c1;
     split_range(b, part, parts, c0, c1);
@@ -79,7 +77,7 @@ const S* Mlp<S>::forward(const S* in, int b) {
       x = act_[l].data();
     }
   };
-  ThreadPool::instance().run(job);
+  parts_.run(job);
   return act_.back().data();
 }
 
@@ -87,11 +85,9 @@ template <class S>
 void Mlp<S>::backward(const S* in, const S* d_out, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::backward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
-  // part p > 0 sums its samples' gradient into a buffer of its own (grown once, when the pool grows)
-  const int threads = ThreadPool::instance().threads();
-  if (part_grads_.cols() < threads - 1) part_grads_ = MatX<S>::Zero(num_params_, threads - 1);
-  // each thread takes a range of samples through every layer, from the output back; its deltas live in
-  // its own slice [c0, c1) x widest of the ping-pong buffers, so no layer waits for another thread
+  // part p > 0 sums its samples' gradient into a column of part_grads_; each part takes a range of
+  // samples through every layer, from the output back; its deltas live in its own slice [c0, c1) x
+  // widest of the ping-pong buffers, so no layer waits for another part
   auto job = [&](int part, int parts) {
     int c0, c1;
     split_range(b, part, parts, c0, c1);
@@ -121,10 +117,10 @@ void Mlp<S>::backward(const S* in, const S* d_out, int b) {
       std::swap(spare, other);
     }
   };
-  ThreadPool::instance().run(job);
-  // the parts' sums, in part order (the same result for the same thread count)
+  parts_.run(job);
+  // the parts' sums, in part order (the same result for the same part count)
   Eigen::Map<VecX<S>> G(grads_, num_params_);
-  for (int p = 0; p + 1 < threads; ++p) G += part_grads_.col(p);
+  for (int p = 0; p + 1 < parts_.count; ++p) G += part_grads_.col(p);
 }
 
 template class Mlp<float>;

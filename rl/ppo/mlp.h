@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "rl/ppo/parallel.h"
 #include "rl/ppo/rng.h"
 
 namespace rl {
@@ -11,11 +12,6 @@ namespace rl {
 template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 template <class S> using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <class S> using CMapMat = Eigen::Map<const MatX<S>>;
-
-// threads of the MLP products (process-wide rl::ThreadPool: the batch's columns are split between
-// threads, each running Eigen's sequential GEMM through every layer); n >= 1
-void set_num_threads(int n);
-int num_threads();
 
 // sizes = {in, h1, ..., hk, out}: y = L_k+1(elu(L_k(... elu(L_1(x))))), L(x) = W x + b.
 // Parameters live in caller-owned flat storage (so one optimizer sees one vector), layer by layer:
@@ -41,6 +37,11 @@ class Mlp {
   // grads += dL/dparams given d_out = dL/dy (out_dim x b) and the input of the last forward (same b)
   void backward(const S* in, const S* d_out, int b);
 
+  // the parts forward and backward cut the batch's columns into (each part running Eigen's sequential
+  // GEMM through every layer); one part on the caller until set
+  void set_parts(const Parts& parts);
+  const Parts& parts() const { return parts_; }
+
   int in_dim() const { return sizes_.front(); }
   int out_dim() const { return sizes_.back(); }
   int max_batch() const { return max_batch_; }
@@ -61,7 +62,8 @@ class Mlp {
   std::vector<VecX<S>> act_;  // act_[l]: output of layer l (sizes[l+1] x max_batch storage)
   int widest_ = 0;             // the widest layer output
   VecX<S> delta_a_, delta_b_;  // dL/d(pre-activation), ping-pong (widest x max_batch storage)
-  MatX<S> part_grads_;         // column p - 1: thread part p's gradient sum (backward)
+  Parts parts_;
+  MatX<S> part_grads_;         // column p - 1: part p's gradient sum (backward), sized by set_parts
 };
 
 extern template class Mlp<float>;

@@ -1,58 +1,32 @@
-// A small fork-join pool for the matrix products of PPO: the caller is part 0, workers sleep between jobs.
+// PPO's work cut into a fixed number of parts on a base::ThreadPool: part k's range and its result do
+// not depend on the thread that runs it, so PPO's results depend on the part count alone.
 #pragma once
-#include <condition_variable>
-#include <cstdint>
-#include <mutex>
-#include <thread>
-#include <vector>
+#include "base/thread_pool.h"
 
 namespace rl {
 
-// run(f) calls f(part, parts) for part = 0 .. parts - 1 on parts threads (the caller takes part 0)
-// and returns when all have finished. No allocation per run; workers block on a condition variable
-// (they do not spin, so they leave the cores to the simulator between products).
-class ThreadPool {
- public:
-  static ThreadPool& instance();  // the process-wide pool used by rl::Mlp
-  ~ThreadPool();
+struct Parts {
+  base::ThreadPool* pool = nullptr;  // nullptr: every part on the caller, in turn
+  int count = 1;                     // >= 1 (ppo.num_threads)
 
-  // n >= 1 threads in all (n - 1 workers); not to be called while a run is in progress
-  void set_threads(int n);
-  int threads() const { return int(workers_.size()) + 1; }
-
+  // f(part, count) for part = 0 .. count - 1, one pool item each; returns when all are done. With
+  // at least count threads each part has a thread of its own; no allocation.
   template <class F>
-  void run(F& f) {
-    if (workers_.empty()) {
-      f(0, 1);
-      return;
-    }
-    run_erased(&call<F>, &f);
+  void run(F& f) const {
+    auto items = [&f, this](int, int begin, int end) {
+      for (int k = begin; k < end; ++k) f(k, count);
+    };
+    if (pool == nullptr || count == 1)
+      items(0, 0, count);
+    else
+      pool->run(count, items);
   }
-
- private:
-  template <class F>
-  static void call(void* ctx, int part, int parts) {
-    (*static_cast<F*>(ctx))(part, parts);
-  }
-  void run_erased(void (*fn)(void*, int, int), void* ctx);
-  void worker(int part, uint64_t seen);
-  void stop_workers();
-
-  std::vector<std::thread> workers_;
-  std::mutex mutex_;
-  std::condition_variable start_, done_;
-  uint64_t generation_ = 0;
-  int pending_ = 0;
-  int parts_ = 1;
-  bool stop_ = false;
-  void (*fn_)(void*, int, int) = nullptr;
-  void* ctx_ = nullptr;
 };
 
-// [begin, end) of part k when n items are cut into parts nearly equal ranges
+// [begin, end) of part k when n items are cut into parts nearly equal ranges (the pool's partition)
 inline void split_range(int n, int part, int parts, int& begin, int& end) {
-  begin = int(int64_t(n) * part / parts);
-  end = int(int64_t(n) * (part + 1) / parts);
+  begin = base::ThreadPool::part_begin(n, parts, part);
+  end = base::ThreadPool::part_begin(n, parts, part + 1);
 }
 
 }  // namespace rl

@@ -8,7 +8,6 @@
 #include <string>
 
 #include "rl/ppo/gae.h"
-#include "rl/ppo/parallel.h"
 
 namespace rl {
 
@@ -53,9 +52,19 @@ int max_batch_of(const PpoConfig& cfg, int num_envs) {
 }  // namespace
 
 template <class S>
+Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions, base::ThreadPool& pool)
+    : Ppo(cfg, num_envs, num_obs, num_critic_obs, num_actions, &pool) {}
+
+template <class S>
 Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions)
+    : Ppo(cfg, num_envs, num_obs, num_critic_obs, num_actions, nullptr) {}
+
+template <class S>
+Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions, base::ThreadPool* pool)
     : cfg_(cfg),
       num_envs_(num_envs),
+      own_pool_(pool ? nullptr : std::make_unique<base::ThreadPool>(std::max(1, cfg.num_threads))),
+      parts_{pool ? pool : own_pool_.get(), cfg.num_threads > 0 ? cfg.num_threads : (pool ? pool->size() : 1)},
       policy_(num_obs, num_critic_obs > 0 ? num_critic_obs : num_obs, num_actions, cfg.actor_hidden,
               cfg.critic_hidden, cfg.init_noise_std, max_batch_of(cfg, num_envs)),
       optimizer_(policy_.params().size(), cfg.adam_beta1, cfg.adam_beta2, cfg.adam_eps),
@@ -66,13 +75,14 @@ Ppo<S>::Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs,
       last_critic_obs_(MatX<S>::Zero(storage_.num_critic_obs(), num_envs)),
       d_mu_(MatX<S>::Zero(num_actions, mb_.size)),
       d_value_(VecX<S>::Zero(mb_.size)),
-      d_sigma_(VecX<double>::Zero(num_actions)) {
+      d_sigma_(VecX<double>::Zero(num_actions)),
+      part_sums_(MatX<double>::Zero(3 + num_actions, parts_.count)) {
   if (cfg.empirical_normalization) {
     obs_norm_.emplace(num_obs, cfg.normalizer_eps, cfg.normalizer_until);
     if (storage_.separate_critic_obs())
       critic_obs_norm_.emplace(num_critic_obs, cfg.normalizer_eps, cfg.normalizer_until);
   }
-  if (cfg.num_threads > 0) set_num_threads(cfg.num_threads);
+  policy_.set_parts(parts_);
 }
 
 template <class S>
@@ -111,7 +121,7 @@ void Ppo<S>::augment(Minibatch<S>& mb) {
   const int B = mb.originals;
   if (mb.size != 2 * B) throw std::invalid_argument("rl::Ppo::augment: a minibatch of " + std::to_string(mb.size) +
                                                     " columns for " + std::to_string(B) + " samples and their mirrors");
-  // the pool's threads mirror a range of samples each
+  // each part mirrors a range of samples
   auto job = [&](int part, int parts) {
     int j0, j1;
     split_range(B, part, parts, j0, j1);
@@ -129,7 +139,7 @@ void Ppo<S>::augment(Minibatch<S>& mb) {
       mb.advantages[k] = mb.advantages[j];
     }
   };
-  ThreadPool::instance().run(job);
+  parts_.run(job);
 }
 
 template <class S>
@@ -243,10 +253,8 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   const S* values = policy_.critic().forward(mb.critic_input(), B);
   const S* sigma = policy_.std();
   const double inv_b = 1.0 / B;
-  // per-sample terms on the pool's threads, each a range of samples; its sums in a column of part_sums_
-  // (surrogate, value loss, KL, then d sigma), added in part order (the same result for the same thread count)
-  const int threads = ThreadPool::instance().threads();
-  if (part_sums_.cols() < threads) part_sums_ = MatX<double>::Zero(3 + na, threads);
+  // per-sample terms in parts, each a range of samples; its sums in a column of part_sums_ (surrogate,
+  // value loss, KL, then d sigma), added in part order (the same result for the same part count)
   auto job = [&](int part, int parts) {
     int j0, j1;
     split_range(B, part, parts, j0, j1);
@@ -300,7 +308,7 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
     part_sums_(1, part) = value_loss;
     part_sums_(2, part) = kl;
   };
-  ThreadPool::instance().run(job);
+  parts_.run(job);
   // mirror loss (rsl_rl): coeff * mean over the mirrored half of (mu(M s) - M mu(s))^2, mu(s) detached
   double mirror = 0;
   if (cfg_.symmetry.use_mirror_loss && B == 2 * B0) {
@@ -319,7 +327,7 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   }
   double surrogate = 0, value_loss = 0, kl = 0;
   d_sigma_.setZero();
-  for (int p = 0; p < threads; ++p) {
+  for (int p = 0; p < parts_.count; ++p) {
     surrogate += part_sums_(0, p);
     value_loss += part_sums_(1, p);
     kl += part_sums_(2, p);
@@ -360,7 +368,7 @@ PpoStats Ppo<S>::update(Rng& rng) {
   for (int epoch = 0; epoch < cfg_.num_learning_epochs; ++epoch) {
     if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M);
     for (int i = 0; i < M; ++i) {
-      storage_.gather(i, M, mb_);
+      storage_.gather(i, M, mb_, parts_);
       if (cfg_.normalize_advantage_per_mini_batch) normalize_advantages(mb_.advantages.data(), mb_.originals);
       if (augmented) augment(mb_);
       const LossTerms terms = loss_and_grad(mb_);

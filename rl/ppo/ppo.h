@@ -2,6 +2,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 
@@ -49,7 +50,11 @@ double clip_grad_norm(std::span<S> a, std::span<S> b, double max_norm);
 template <class S>
 class Ppo {
  public:
-  // num_critic_obs = 0: the critic sees the actor's observations
+  // num_critic_obs = 0: the critic sees the actor's observations. The work of act, update and
+  // act_inference is cut into cfg.num_threads parts (0: one per thread of pool) on pool, which must
+  // outlive the Ppo; results depend on the part count, not on the pool's size
+  Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions, base::ThreadPool& pool);
+  // as above on a pool of its own with max(1, cfg.num_threads) threads (tests, small tools)
   Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions);
   Ppo(const Ppo&) = delete;
   Ppo& operator=(const Ppo&) = delete;
@@ -84,6 +89,7 @@ class Ppo {
   LossTerms loss_and_grad(const Minibatch<S>& mb);
 
   const PpoConfig& config() const { return cfg_; }
+  const Parts& parts() const { return parts_; }
   int num_envs() const { return num_envs_; }
   int max_batch() const { return policy_.max_batch(); }
   ActorCritic<S>& policy() { return policy_; }
@@ -105,6 +111,7 @@ class Ppo {
   void set_iteration(int64_t it) { iteration_ = it; }
 
  private:
+  Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions, base::ThreadPool* pool);
   void check_finite(const S* x, int rows, const char* what) const;
   // throws std::logic_error when cfg.symmetry is on and set_symmetry was not called
   void require_symmetry() const;
@@ -113,6 +120,8 @@ class Ppo {
 
   PpoConfig cfg_;
   int num_envs_;
+  std::unique_ptr<base::ThreadPool> own_pool_;  // without a given pool
+  Parts parts_;
   ActorCritic<S> policy_;
   Adam<S> optimizer_;
   RolloutStorage<S> storage_;
@@ -130,7 +139,7 @@ class Ppo {
   MatX<S> d_mu_;            // num_actions x minibatch
   VecX<S> d_value_;         // minibatch
   VecX<double> d_sigma_;    // num_actions
-  MatX<double> part_sums_;  // (3 + num_actions) x threads: each thread's loss sums (grown once with the pool)
+  MatX<double> part_sums_;  // (3 + num_actions) x parts: each part's loss sums
 };
 
 extern template class Ppo<float>;

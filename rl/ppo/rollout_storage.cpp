@@ -1,8 +1,6 @@
 // Rollout buffers: one column per (step, env) sample; minibatches gathered through a permutation.
 #include "rl/ppo/rollout_storage.h"
 
-#include "rl/ppo/parallel.h"
-
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -65,13 +63,13 @@ Minibatch<S> RolloutStorage<S>::make_minibatch(int num_mini_batches, int copies)
 }
 
 template <class S>
-void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out) const {
+void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out, const Parts& parts) const {
   const int size = minibatch_size(num_mini_batches);
   if (i < 0 || i >= num_mini_batches || out.originals != size || out.size < size || out.obs.rows() != num_obs_)
     throw std::invalid_argument("rl::RolloutStorage::gather: minibatch " + std::to_string(i) + " of " +
                                 std::to_string(num_mini_batches) + " into a buffer of " + std::to_string(out.size));
   const int* idx = indices_.data() + Eigen::Index(i) * size;
-  // the pool's threads copy a range of the minibatch's samples each
+  // each part copies a range of the minibatch's samples
   auto job = [&](int part, int parts) {
     int j0, j1;
     split_range(size, part, parts, j0, j1);
@@ -88,7 +86,7 @@ void RolloutStorage<S>::gather(int i, int num_mini_batches, Minibatch<S>& out) c
       out.advantages[j] = advantages[k];
     }
   };
-  ThreadPool::instance().run(job);
+  parts.run(job);
 }
 
 template struct Minibatch<float>;

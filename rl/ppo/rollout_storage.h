@@ -68,8 +68,8 @@ class RolloutStorage {
   int minibatch_size(int num_mini_batches) const { return batch_size() / num_mini_batches; }
   void shuffle(Rng& rng, int num_mini_batches);
   // copies minibatch i (samples indices[i*size .. (i+1)*size)) into the first size columns of out
-  // (sized by make_minibatch)
-  void gather(int i, int num_mini_batches, Minibatch<S>& out) const;
+  // (sized by make_minibatch), a range of the samples per part
+  void gather(int i, int num_mini_batches, Minibatch<S>& out, const Parts& parts = {}) const;
   // copies = 2: room for the mirror of every sample after the originals (symmetry augmentation)
   Minibatch<S> make_minibatch(int num_mini_batches, int copies = 1) const;
   const std::vector<int>& indices() const { return indices_; }

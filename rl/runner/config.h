@@ -42,7 +42,7 @@ struct TrainConfig {
   int num_envs = 4096;
   int max_iterations = 300;
   int save_interval = 50;     // checkpoint every this many iterations (and at the end)
-  int num_threads = 2;        // env stepping threads
+  int num_threads = 2;        // threads of the run's pool: env steps and PPO's parts (ppo.num_threads)
   // rsl_rl's learn(init_at_random_ep_len=True), as legged_gym's and IsaacLab's train scripts call it:
   // each env's first episode starts at a random step, so time-outs do not all fall on one iteration
   bool init_at_random_ep_len = true;

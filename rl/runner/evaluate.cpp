@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "base/format.h"
+#include "base/thread_pool.h"
 #include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
 #include "robot/anymal_d.h"
@@ -117,11 +118,11 @@ std::vector<int> eval_tasks(const std::vector<int>& tasks, const curriculum::Tas
 // fed to its tracker
 void run_chunk(const TrainConfig& cfg, const sim::Model& model, const terrain::TerrainSet& terrain,
                const EvalTaskSource& all, const std::vector<int>& tasks, uint64_t seed, const std::string& ckpt,
-               int episodes, curriculum::MetricsAggregator& agg) {
+               int episodes, base::ThreadPool& pool, curriculum::MetricsAggregator& agg) {
   const int n = int(tasks.size()) * episodes;
   SubsetSource source(all, tasks, episodes);
-  rl::Locomotion env(cfg.env, model, terrain, n, seed, source, cfg.num_threads);
-  auto ppo = load_policy(cfg, n, env.num_obs(), ckpt);
+  rl::Locomotion env(cfg.env, model, terrain, n, seed, source, pool);
+  auto ppo = load_policy(cfg, n, env.num_obs(), ckpt, pool);
   std::vector<curriculum::EpisodeTracker> trackers(n);
   std::vector<char> finished(n, 0);
   env.reset();
@@ -233,11 +234,12 @@ EvalReport evaluate_run(const std::string& run_dir, const std::string& ckpt, con
   const terrain::TerrainSet terrain(terrain::LayoutParams{}, all.terrain_keys(), cfg.seed);
   const sim::Model model = robot::load_anymal_d();
   curriculum::MetricsAggregator agg(space.num_tasks());
+  base::ThreadPool pool(cfg.num_threads);
   if (o.out)
     *o.out << fmt::format("policy {}: {} tasks x {} episodes, {} tasks at a time\n", ckpt, rep.tasks.size(), o.episodes, per_chunk);
   for (size_t c0 = 0, chunk = 0; c0 < rep.tasks.size(); c0 += per_chunk, ++chunk) {
     const std::vector<int> tasks(rep.tasks.begin() + long(c0), rep.tasks.begin() + long(std::min(rep.tasks.size(), c0 + per_chunk)));
-    run_chunk(cfg, model, terrain, all, tasks, o.seed + 7919 * chunk, ckpt, o.episodes, agg);
+    run_chunk(cfg, model, terrain, all, tasks, o.seed + 7919 * chunk, ckpt, o.episodes, pool, agg);
   }
 
   // the CSV, the JSON and the console table, next to the checkpoint

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/thread_pool.h"
 #include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
 #include "robot/anymal_d.h"
@@ -41,8 +42,9 @@ std::vector<PlaySecond> play_run(const std::string& run_dir, const std::string& 
   FixedCommandSource source(o.command, key);
   const terrain::TerrainSet terrain(terrain::LayoutParams{}, {key}, cfg.seed);
   const sim::Model model = robot::load_anymal_d();
-  rl::Locomotion env(cfg.env, model, terrain, o.num_envs, o.seed, source, cfg.num_threads);
-  auto ppo = load_policy(cfg, o.num_envs, env.num_obs(), ckpt);
+  base::ThreadPool pool(cfg.num_threads);
+  rl::Locomotion env(cfg.env, model, terrain, o.num_envs, o.seed, source, pool);
+  auto ppo = load_policy(cfg, o.num_envs, env.num_obs(), ckpt, pool);
   const std::array<double, 3>& cmd = o.command;
   if (o.out)
     *o.out << fmt::format("policy {}, {} envs, command vx {:.2f} vy {:.2f} wz {:.2f}\n", ckpt, o.num_envs, cmd[0], cmd[1], cmd[2])

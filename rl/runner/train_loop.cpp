@@ -35,12 +35,13 @@ rl::TaskInfo CurriculumTaskSource::task_info(int task) const {
 
 std::vector<terrain::TerrainKey> CurriculumTaskSource::terrain_keys() const { return task_terrain_keys(spec_); }
 
-std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt) {
+std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt,
+                                            base::ThreadPool& pool) {
   rl::PpoConfig pc = cfg.ppo;
   // inference only: a minibatch of one env-step per env is enough storage
   pc.num_steps_per_env = 1;
   pc.num_mini_batches = 1;
-  auto ppo = std::make_unique<rl::Ppo<float>>(pc, num_envs, num_obs, 0, rl::kNumActions);
+  auto ppo = std::make_unique<rl::Ppo<float>>(pc, num_envs, num_obs, 0, rl::kNumActions, pool);
   rl::load_checkpoint(ckpt, *ppo);
   return ppo;
 }
@@ -54,8 +55,9 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   cur_ = std::make_unique<curriculum::Curriculum>(curriculum::TaskSpace(task_space_config(cfg_.tasks)), cc);
   source_ = std::make_unique<CurriculumTaskSource>(*cur_, cfg_.tasks);
   terrain_ = std::make_unique<terrain::TerrainSet>(terrain::LayoutParams{}, source_->terrain_keys(), cfg_.seed);
-  env_ = std::make_unique<rl::Locomotion>(cfg_.env, model_, *terrain_, cfg_.num_envs, cfg_.seed, *source_, cfg_.num_threads);
-  ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions());
+  pool_ = std::make_unique<base::ThreadPool>(cfg_.num_threads);
+  env_ = std::make_unique<rl::Locomotion>(cfg_.env, model_, *terrain_, cfg_.num_envs, cfg_.seed, *source_, *pool_);
+  ppo_ = std::make_unique<rl::Ppo<float>>(cfg_.ppo, cfg_.num_envs, env_->num_obs(), 0, env_->num_actions(), *pool_);
   if (cfg_.ppo.symmetry.use_data_augmentation) ppo_->set_symmetry(rl::locomotion_symmetry(cfg_.env, model_));
   ppo_->init(rng_);
   env_->reset();

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "base/thread_pool.h"
 #include "curriculum/curriculum.h"
 #include "rl/locomotion.h"
 #include "rl/ppo/ppo.h"
@@ -81,6 +82,7 @@ class Trainer {
   std::unique_ptr<terrain::TerrainSet> terrain_;
   std::unique_ptr<curriculum::Curriculum> cur_;
   std::unique_ptr<CurriculumTaskSource> source_;
+  std::unique_ptr<base::ThreadPool> pool_;  // the run's one pool (num_threads): the env and PPO
   std::unique_ptr<rl::Locomotion> env_;
   std::unique_ptr<rl::Ppo<float>> ppo_;
   rl::Rng rng_;
@@ -105,8 +107,10 @@ struct TrainOptions {
 // the run folder; returns its path
 std::string train(const TrainOptions& opt);
 
-// a policy for inference on up to num_envs observations, restored from a checkpoint of that config
-std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt);
+// a policy for inference on up to num_envs observations, restored from a checkpoint of that config;
+// its work runs on pool (which must outlive it)
+std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs, int num_obs, const std::string& ckpt,
+                                            base::ThreadPool& pool);
 
 // rsl_rl's tag names of a metrics row, in the CSV column order
 std::vector<std::string> metric_tags();

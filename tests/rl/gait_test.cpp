@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "base/thread_pool.h"
 #include "rl/locomotion_physics.h"
 #include "robot/anymal_d.h"
 #include "terrain/layout.h"
@@ -30,7 +31,8 @@ std::vector<TrotResult> trot(double kp, double kd, const std::vector<double>& sw
   rl::LocomotionConfig c;
   c.kp = kp, c.kd = kd;
   const int n = int(swings.size());
-  rl::Physics ph(model, c, n, 1, hf.res());
+  base::ThreadPool pool(1);
+  rl::Physics ph(model, c, n, pool, hf.res());
   const std::vector<double> qd = robot::anymal_d_default_joint_angles(model);
   for (int e = 0; e < n; ++e) {
     ph.set_field(e, &hf);

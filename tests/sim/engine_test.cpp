@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <random>
 
+#include "base/thread_pool.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
 #include "sim/lane.h"
@@ -235,11 +237,14 @@ TEST(Engine, LanesEqualScalarFloatBitForBit) {
 
 namespace {
 
-// n envs of the scenario for `policy_steps` steps; returns the save blob
-std::string run(int n, int threads, int policy_steps, bool contacts = true) {
+// n envs of the scenario for `policy_steps` steps (on a given pool, or on the engine's own of
+// `threads` threads); returns the saved state
+std::string run(int n, int threads, int policy_steps, bool contacts = true, base::ThreadPool* pool = nullptr) {
   sim::EngineConfig cfg = config(threads);
   cfg.contacts = contacts;
-  sim::Engine eng(anymal(), cfg, n, 0.1);
+  std::unique_ptr<sim::Engine> made = pool ? std::make_unique<sim::Engine>(anymal(), cfg, n, 0.1, *pool)
+                                           : std::make_unique<sim::Engine>(anymal(), cfg, n, 0.1);
+  sim::Engine& eng = *made;
   const Scenario sc(n);
   sc.setup(eng);
   std::vector<float> tg;
@@ -269,6 +274,9 @@ TEST(Engine, ThreadsAndEnvCountDoNotChangeResults) {
   EXPECT_TRUE(one == two) << "1 vs 2 threads";
   const std::string big = run(1024, 2, 4);
   EXPECT_TRUE(env_records(one, 1000, 1000) == env_records(big, 1024, 1000)) << "N = 1000 vs 1024";
+  // a pool handed in (the run's one pool) gives the same bits as the engine's own
+  base::ThreadPool shared(3);
+  EXPECT_TRUE(run(1000, 1, 4, true, &shared) == one) << "a given pool of 3 threads";
 }
 
 // the float lanes stay near the double reference: 1 s (50 policy steps, 200 physics steps) of the

@@ -42,7 +42,7 @@ void BM_PpoUpdate(benchmark::State& state) {
     const rl::PpoStats st = ppo.update(rng);
     benchmark::DoNotOptimize(st.value_loss);
   }
-  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(rl::num_threads()) + " thread(s)");
+  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
 }
 
 void BM_PpoAct(benchmark::State& state) {
@@ -63,7 +63,7 @@ void BM_PpoAct(benchmark::State& state) {
     benchmark::DoNotOptimize(a);
     ppo.storage().add_step();
   }
-  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(rl::num_threads()) + " thread(s)");
+  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
 }
 
 }  // namespace

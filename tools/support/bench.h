@@ -24,7 +24,7 @@
 // and it is at least 1: MuJoCo at 16384 envs thus runs one step per env per repetition (~1-2 s).
 // MuJoCo steps N independent mjData with T std::threads over a fixed partition (MuJoCo 2.2.2 has no
 // batch API); Herd's physics runs as Engine::step calls of `decimation` (4) physics steps without
-// the height scan (Herd's counts are multiples of 4), its blocks split over its own sim::ThreadPool
+// the height scan (Herd's counts are multiples of 4), its blocks split over its own base::ThreadPool
 // of T threads.
 // Reported per cell and engine: median steps/s by wall clock and by process CPU time, min and max,
 // contacts per env (robot-terrain contacts: MuJoCo's d->contact, Herd's active slots, at the end of

@@ -135,7 +135,7 @@ TEST(Mlp, RejectsBadSizes) {
   Mlp<float> m({3, 2}, p.data(), g.data(), 2);
   float x[9] = {};
   EXPECT_THROW(m.forward(x, 3), std::invalid_argument);
-  EXPECT_THROW(rl::set_num_threads(0), std::invalid_argument);
+  EXPECT_THROW(m.set_parts(rl::Parts{nullptr, 0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Tests of rl/ppo/parallel: every part runs once per job, repeatedly, for any thread count;
-// a 2-thread MLP gives the 1-thread results.
+// Tests of rl/ppo/parallel: every part runs once per job on any pool; an MLP cut into 2 parts gives
+// the 1-part results, and the same part count gives the same bits on pools of 1, 2 and 3 threads.
 #include "rl/ppo/parallel.h"
 
 #include <gtest/gtest.h>
@@ -11,29 +11,30 @@
 
 namespace {
 
-TEST(ThreadPool, EveryPartRunsOncePerJob) {
-  rl::ThreadPool& pool = rl::ThreadPool::instance();
-  for (int n : {1, 2, 3, 2}) {
-    pool.set_threads(n);
-    EXPECT_EQ(pool.threads(), n);
-    for (int job = 0; job < 500; ++job) {
-      std::vector<int> hits(size_t(n), 0);
-      std::atomic<int> total{0};
-      auto f = [&](int part, int parts) {
-        EXPECT_EQ(parts, n);
-        ++hits[size_t(part)];
-        total += part + 1;
-      };
-      pool.run(f);
-      for (int h : hits) ASSERT_EQ(h, 1);
-      ASSERT_EQ(total, n * (n + 1) / 2);
+TEST(Parts, EveryPartRunsOncePerJob) {
+  for (int threads : {1, 2, 3}) {
+    base::ThreadPool pool(threads);
+    for (int n : {1, 2, 3, 5}) {
+      for (base::ThreadPool* p : {&pool, static_cast<base::ThreadPool*>(nullptr)}) {
+        const rl::Parts parts{p, n};
+        for (int job = 0; job < 200; ++job) {
+          std::vector<int> hits(size_t(n), 0);
+          std::atomic<int> total{0};
+          auto f = [&](int part, int count) {
+            EXPECT_EQ(count, n);
+            ++hits[size_t(part)];
+            total += part + 1;
+          };
+          parts.run(f);
+          for (int h : hits) ASSERT_EQ(h, 1);
+          ASSERT_EQ(total, n * (n + 1) / 2);
+        }
+      }
     }
   }
-  EXPECT_THROW(pool.set_threads(0), std::invalid_argument);
-  pool.set_threads(1);
 }
 
-TEST(ThreadPool, SplitRangeCoversEverything) {
+TEST(Parts, SplitRangeCoversEverything) {
   for (int n : {0, 1, 5, 24576})
     for (int parts : {1, 2, 3}) {
       int next = 0;
@@ -48,26 +49,49 @@ TEST(ThreadPool, SplitRangeCoversEverything) {
     }
 }
 
-TEST(ThreadPool, TwoThreadMlpMatchesOneThread) {
+struct MlpRun {
+  std::vector<float> y, grads;
+};
+
+// forward and backward of one MLP on fixed data, its batch cut by `parts`; Eigen-aligned buffers,
+// as PPO's (a reduction's order follows its operands' alignment)
+MlpRun run_mlp(const rl::Parts& parts) {
   const std::vector<int> sizes{37, 64, 48, 5};
   const int b = 301;
-  std::vector<float> params(size_t(rl::Mlp<float>::param_count(sizes))), g1(params.size()), g2(params.size());
-  rl::Mlp<float> m1(sizes, params.data(), g1.data(), b), m2(sizes, params.data(), g2.data(), b);
+  rl::VecX<float> params = rl::VecX<float>::Zero(rl::Mlp<float>::param_count(sizes)), grads = params;
+  rl::Mlp<float> m(sizes, params.data(), grads.data(), b);
+  m.set_parts(parts);
   rl::Rng rng(3);
-  m1.init_default(rng);
-  std::vector<float> x(size_t(37 * b)), d(size_t(5 * b));
+  m.init_default(rng);
+  rl::VecX<float> x(37 * b), d(5 * b);
   for (float& v : x) v = float(rng.normal());
   for (float& v : d) v = float(rng.normal());
-  rl::set_num_threads(1);
-  const float* y1 = m1.forward(x.data(), b);
-  m1.backward(x.data(), d.data(), b);
-  rl::set_num_threads(2);
-  EXPECT_EQ(rl::num_threads(), 2);
-  const float* y2 = m2.forward(x.data(), b);
-  m2.backward(x.data(), d.data(), b);
-  for (int i = 0; i < 5 * b; ++i) ASSERT_NEAR(y1[i], y2[i], 1e-5f * (1 + std::abs(y1[i])));
-  for (size_t i = 0; i < g1.size(); ++i) ASSERT_NEAR(g1[i], g2[i], 1e-4f * (1 + std::abs(g1[i]))) << i;
-  rl::set_num_threads(1);
+  const float* y = m.forward(x.data(), b);
+  MlpRun r;
+  r.y.assign(y, y + 5 * b);
+  m.backward(x.data(), d.data(), b);
+  r.grads.assign(grads.data(), grads.data() + grads.size());
+  return r;
+}
+
+TEST(Parts, TwoPartMlpMatchesOnePart) {
+  base::ThreadPool pool(2);
+  const MlpRun one = run_mlp({&pool, 1}), two = run_mlp({&pool, 2});
+  for (size_t i = 0; i < one.y.size(); ++i) ASSERT_NEAR(one.y[i], two.y[i], 1e-5f * (1 + std::abs(one.y[i])));
+  for (size_t i = 0; i < one.grads.size(); ++i)
+    ASSERT_NEAR(one.grads[i], two.grads[i], 1e-4f * (1 + std::abs(one.grads[i]))) << i;
+}
+
+TEST(Parts, ResultsDependOnThePartCountNotOnThePool) {
+  base::ThreadPool p1(1), p2(2), p3(3);
+  for (int count : {1, 2, 3}) {
+    const MlpRun serial = run_mlp({nullptr, count});
+    for (base::ThreadPool* pool : {&p1, &p2, &p3}) {
+      const MlpRun r = run_mlp({pool, count});
+      EXPECT_EQ(r.y, serial.y) << count << " parts, " << pool->size() << " threads";
+      EXPECT_EQ(r.grads, serial.grads) << count << " parts, " << pool->size() << " threads";
+    }
+  }
 }
 
 }  // namespace

@@ -227,6 +227,29 @@ TEST(Ppo, SameSeedsSameParameters) {
   EXPECT_EQ(run(), run());
 }
 
+// the part count (ppo.num_threads) decides the results, not the pool: 2 parts on a pool of its own,
+// on a shared pool of 1 or 3 threads give the same bits; 1 part differs (the comparison can fail)
+TEST(Ppo, PartCountNotPoolDecidesTheResults) {
+  auto run = [](int parts, base::ThreadPool* pool) {
+    rl::PpoConfig c = small_config();
+    c.num_threads = parts;
+    auto ppo = pool ? std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct, *pool)
+                    : std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct);
+    EXPECT_EQ(ppo->parts().count, parts);
+    rl::Rng rng(5);
+    ppo->init(rng);
+    PointMass env(32, 6);
+    for (int it = 0; it < 3; ++it) iterate(*ppo, env, rng);
+    const auto& p = ppo->policy().params();
+    return std::vector<float>(p.data(), p.data() + p.size());
+  };
+  base::ThreadPool one(1), three(3);
+  const std::vector<float> own = run(2, nullptr);
+  EXPECT_EQ(run(2, &one), own);
+  EXPECT_EQ(run(2, &three), own);
+  EXPECT_NE(run(1, &three), own);
+}
+
 TEST(Ppo, NoHeapAllocationInTheHotLoop) {
 #ifndef HERD_COUNT_MALLOC
   GTEST_SKIP() << "malloc counting is off under AddressSanitizer";
@@ -266,7 +289,6 @@ TEST(Ppo, NoHeapAllocationInTheHotLoop) {
   EXPECT_EQ(in_loop, 0) << threads << " thread(s)";
   EXPECT_EQ(st.num_updates, 20);
   }
-  rl::set_num_threads(1);
   // the counter works: a vector allocates
   g_allocations = 0;
   g_counting = true;

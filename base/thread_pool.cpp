@@ -1,9 +1,9 @@
-#include "sim/thread_pool.h"
+#include "base/thread_pool.h"
 
 #include <stdexcept>
 #include <string>
 
-namespace sim {
+namespace base {
 
 ThreadPool::ThreadPool(int threads) {
   if (threads < 1) throw std::invalid_argument("ThreadPool: threads must be >= 1, got " + std::to_string(threads));
@@ -51,6 +51,7 @@ void ThreadPool::worker(int part) {
 
 void ThreadPool::run_erased(int n, Erased fn, void* ctx) {
   if (n < 0) throw std::invalid_argument("ThreadPool::run: n must be >= 0, got " + std::to_string(n));
+  if (running_.exchange(true)) throw std::logic_error("ThreadPool::run: called inside a run of the same pool");
   for (std::exception_ptr& e : errors_) e = nullptr;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -66,8 +67,9 @@ void ThreadPool::run_erased(int n, Erased fn, void* ctx) {
     std::unique_lock<std::mutex> lock(mu_);
     done_cv_.wait(lock, [&] { return pending_ == 0; });
   }
+  running_ = false;
   for (std::exception_ptr& e : errors_)
     if (e) std::rethrow_exception(e);
 }
 
-}  // namespace sim
+}  // namespace base

@@ -1,4 +1,6 @@
-// A fixed pool of threads that splits a range of work items (blocks of envs) by a fixed partition.
+// A fixed pool of threads that splits a range of work items by a fixed partition: Herd's one pool.
+// Whoever owns a run (a training run, a tool) creates one and hands it by reference to the env and
+// to PPO; one run() at a time (a run inside a run of the same pool is refused).
 //
 // run(n, fn) calls fn(part, begin, end) once per part p of the contiguous partition
 //   [p n / P, (p + 1) n / P),  p = 0 .. P - 1  (P = size(): the caller is part 0, workers 1 .. P - 1)
@@ -9,6 +11,7 @@
 // An exception thrown by fn in any part is rethrown by run after all parts finished (the first one,
 // in part order).
 #pragma once
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -16,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-namespace sim {
+namespace base {
 
 class ThreadPool {
  public:
@@ -34,7 +37,8 @@ class ThreadPool {
     return static_cast<int>(static_cast<std::int64_t>(n) * p / parts);
   }
 
-  // fn(part, begin, end) for every part (parts with begin == end are skipped); blocks until done
+  // fn(part, begin, end) for every part (parts with begin == end are skipped); blocks until done.
+  // Throws std::logic_error when called while a run of this pool is in progress (from inside a part).
   template <class F>
   void run(int n, F& fn) {
     run_erased(n, &call<F>, &fn);
@@ -58,10 +62,11 @@ class ThreadPool {
   std::uint64_t generation_ = 0;  // incremented by each run
   int pending_ = 0;               // worker parts not finished in this generation
   bool stop_ = false;
+  std::atomic<bool> running_{false};  // a run is in progress
   // the current job
   int n_ = 0;
   Erased fn_ = nullptr;
   void* ctx_ = nullptr;
 };
 
-}  // namespace sim
+}  // namespace base

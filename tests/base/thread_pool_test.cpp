@@ -1,6 +1,7 @@
 // The thread pool: a fixed contiguous partition, every item once, results independent of the thread
-// count, exceptions rethrown, and no heap allocation in run (counted by a replaced operator new).
-#include "sim/thread_pool.h"
+// count, exceptions rethrown, a run inside a run refused, and no heap allocation in run (counted by a
+// replaced operator new).
+#include "base/thread_pool.h"
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,7 @@ float item_value(int item, std::vector<float>& scratch) {
   return scratch[0];
 }
 
-std::vector<float> run_items(sim::ThreadPool& pool, int n) {
+std::vector<float> run_items(base::ThreadPool& pool, int n) {
   std::vector<float> out(n, -1.0f);
   std::vector<std::vector<float>> scratch(pool.size(), std::vector<float>(1));
   auto fn = [&](int part, int b, int e) {
@@ -51,14 +52,14 @@ std::vector<float> run_items(sim::ThreadPool& pool, int n) {
 
 TEST(ThreadPool, FixedPartitionCoversEveryItemOnce) {
   for (int threads : {1, 2, 3}) {
-    sim::ThreadPool pool(threads);
+    base::ThreadPool pool(threads);
     EXPECT_EQ(pool.size(), threads);
     for (int n : {0, 1, 2, 5, 1000, 1024}) {
       std::vector<std::atomic<int>> hits(n);
       std::vector<int> part_of(n, -1);
       auto fn = [&](int part, int b, int e) {
-        EXPECT_EQ(b, sim::ThreadPool::part_begin(n, threads, part));
-        EXPECT_EQ(e, sim::ThreadPool::part_begin(n, threads, part + 1));
+        EXPECT_EQ(b, base::ThreadPool::part_begin(n, threads, part));
+        EXPECT_EQ(e, base::ThreadPool::part_begin(n, threads, part + 1));
         for (int i = b; i < e; ++i) hits[i]++, part_of[i] = part;
       };
       pool.run(n, fn);
@@ -70,7 +71,7 @@ TEST(ThreadPool, FixedPartitionCoversEveryItemOnce) {
 }
 
 TEST(ThreadPool, ResultsDoNotDependOnTheThreadCount) {
-  sim::ThreadPool p1(1), p2(2), p3(3);
+  base::ThreadPool p1(1), p2(2), p3(3);
   for (int n : {1, 7, 1000}) {
     std::vector<float> a = run_items(p1, n), b = run_items(p2, n), c = run_items(p3, n);
     EXPECT_EQ(std::memcmp(a.data(), b.data(), n * sizeof(float)), 0) << n;
@@ -80,7 +81,7 @@ TEST(ThreadPool, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(ThreadPool, RunDoesNotAllocate) {
-  sim::ThreadPool pool(2);
+  base::ThreadPool pool(2);
   std::vector<float> out(512);
   std::vector<std::vector<float>> scratch(2, std::vector<float>(1));
   auto fn = [&](int part, int b, int e) {
@@ -98,7 +99,7 @@ TEST(ThreadPool, RunDoesNotAllocate) {
 }
 
 TEST(ThreadPool, ExceptionsAreRethrownAndBadInputRejected) {
-  sim::ThreadPool pool(2);
+  base::ThreadPool pool(2);
   auto fn = [](int part, int, int) {
     if (part == 1) throw std::runtime_error("part 1 failed");
   };
@@ -106,6 +107,39 @@ TEST(ThreadPool, ExceptionsAreRethrownAndBadInputRejected) {
   // the pool still works afterwards
   std::vector<float> a = run_items(pool, 10);
   EXPECT_EQ(a.size(), 10u);
-  EXPECT_THROW(sim::ThreadPool(0), std::invalid_argument);
+  EXPECT_THROW(base::ThreadPool(0), std::invalid_argument);
   EXPECT_THROW(pool.run(-1, fn), std::invalid_argument);
+}
+
+// a pool shared by an env and PPO: a part that runs the pool again is refused, and the pool goes on
+TEST(ThreadPool, RunInsideARunIsRefused) {
+  for (int threads : {1, 2}) {
+    base::ThreadPool pool(threads);
+    auto inner = [](int, int, int) {};
+    auto outer = [&](int, int, int) { pool.run(1, inner); };
+    EXPECT_THROW(pool.run(threads, outer), std::logic_error) << threads;
+    std::vector<float> a = run_items(pool, 10);
+    for (float x : a) EXPECT_TRUE(x > 0.0f && x < 1.0f);
+  }
+}
+
+// PPO's use: n = parts items, one part each with enough threads, in turn with fewer; the same values
+TEST(ThreadPool, PartsAsItemsGiveTheSameResultsOnAnyPool) {
+  const int parts = 3;
+  std::vector<float> want;
+  for (int threads : {1, 2, 3, 4}) {
+    base::ThreadPool pool(threads);
+    std::vector<float> got(parts, -1.0f);
+    std::vector<std::vector<float>> scratch(parts, std::vector<float>(1));  // per part, not per thread
+    std::vector<int> items_of(threads, 0);
+    auto fn = [&](int thread_part, int b, int e) {
+      for (int k = b; k < e; ++k) got[k] = item_value(1000 + k, scratch[k]), items_of[thread_part]++;
+    };
+    pool.run(parts, fn);
+    if (threads >= parts) {
+      for (int c : items_of) EXPECT_LE(c, 1) << threads;
+    }
+    if (want.empty()) want = got;
+    EXPECT_EQ(std::memcmp(want.data(), got.data(), parts * sizeof(float)), 0) << threads;
+  }
 }
