@@ -2,142 +2,76 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include "base/format.h"
+#include "base/sections.h"
 
 namespace curriculum {
 
 namespace {
 
-// 64-bit FNV-1a, the blob's checksum
-std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
+constexpr base::RetiredVersion kRetired[] = {
+    {1, "the HERDCUR1 layout, before the saved states shared one section format (21 Dec 2026)", "HERDCUR1"}};
+constexpr base::SectionFormat kFormat{"HERDCUR\n", Curriculum::kStateVersion, "a curriculum state", kRetired};
 
-// little-endian writer of the checkpoint section
-struct Writer {
-  std::vector<std::uint8_t> out;
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void i64(std::int64_t v) { u64(static_cast<std::uint64_t>(v)); }
-  void f64(double v) {
-    std::uint64_t b;
-    std::memcpy(&b, &v, 8);
-    u64(b);
-  }
-  void str(const std::string& s) {
-    u64(s.size());
-    out.insert(out.end(), s.begin(), s.end());
-  }
-  void f64s(const std::vector<double>& v) {
-    u64(v.size());
-    for (double x : v) f64(x);
-  }
-  void i64s(const std::vector<std::int64_t>& v) {
-    u64(v.size());
-    for (std::int64_t x : v) i64(x);
-  }
-  void u8s(const std::vector<std::uint8_t>& v) {
-    u64(v.size());
-    out.insert(out.end(), v.begin(), v.end());
-  }
-};
-
-// reader that names the field it was reading when the blob ends early or holds nonsense
-struct Reader {
-  const std::vector<std::uint8_t>& in;
-  std::size_t pos = 0;
-  std::size_t end = 0;
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("curriculum state: " + what + " (at byte " + std::to_string(pos) + " of " +
-                             std::to_string(in.size()) + ")");
-  }
-  void need(std::size_t n, const char* field) const {
-    if (n > end - pos) fail(std::string("truncated while reading ") + field);
-  }
-  std::uint64_t u64(const char* field) {
-    need(8, field);
-    std::uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(in[pos + i]) << (8 * i);
-    pos += 8;
-    return v;
-  }
-  std::int64_t i64(const char* field) { return static_cast<std::int64_t>(u64(field)); }
-  double f64(const char* field) {
-    const std::uint64_t b = u64(field);
-    double v;
-    std::memcpy(&v, &b, 8);
-    return v;
-  }
-  std::size_t count(const char* field, std::size_t elem) {
-    const std::uint64_t n = u64(field);
-    if (n > (end - pos) / elem) fail(std::string("truncated while reading ") + field + " (" + std::to_string(n) + " entries)");
-    return static_cast<std::size_t>(n);
-  }
-  std::string str(const char* field) {
-    const std::size_t n = count(field, 1);
-    std::string s(in.begin() + static_cast<long>(pos), in.begin() + static_cast<long>(pos + n));
-    pos += n;
-    return s;
-  }
-  std::vector<double> f64s(const char* field) {
-    std::vector<double> v(count(field, 8));
-    for (double& x : v) x = f64(field);
-    return v;
-  }
-  std::vector<std::int64_t> i64s(const char* field) {
-    std::vector<std::int64_t> v(count(field, 8));
-    for (std::int64_t& x : v) x = i64(field);
-    return v;
-  }
-  std::vector<std::uint8_t> u8s(const char* field) {
-    const std::size_t n = count(field, 1);
-    std::vector<std::uint8_t> v(in.begin() + static_cast<long>(pos), in.begin() + static_cast<long>(pos + n));
-    pos += n;
-    return v;
-  }
-};
-
-constexpr char kMagic[8] = {'H', 'E', 'R', 'D', 'C', 'U', 'R', '1'};
-
-void write_stats(Writer& w, const TaskStats& s) {
+void write_stats(base::SectionWriter& w, const TaskStats& s) {
   const TaskStats::Raw r = s.raw();
-  w.f64s(r.open_sum);
-  w.f64s(r.cur);
-  w.f64s(r.prev);
-  w.f64s(r.ring);
-  w.i64s(r.open_count);
-  w.i64s(r.last_count);
-  w.i64s(r.total_count);
-  w.i64s(r.ring_size);
-  w.i64s(r.ring_head);
-  w.u8s(r.has_cur);
-  w.u8s(r.has_prev);
+  for (const auto* v : {&r.open_sum, &r.cur, &r.prev, &r.ring}) w.put_vector(*v);
+  for (const auto* v : {&r.open_count, &r.last_count, &r.total_count, &r.ring_size, &r.ring_head}) w.put_vector(*v);
+  w.put_vector(r.has_cur);
+  w.put_vector(r.has_prev);
 }
 
-TaskStats::Raw read_stats(Reader& rd) {
+// the statistics of one section, their sizes and values checked by TaskStats::set_raw
+void read_stats(base::Section& in, TaskStats& stats) {
   TaskStats::Raw r;
-  r.open_sum = rd.f64s("open stage sums");
-  r.cur = rd.f64s("estimates R_j");
-  r.prev = rd.f64s("estimates R_j-1");
-  r.ring = rd.f64s("window values");
-  r.open_count = rd.i64s("open stage counts");
-  r.last_count = rd.i64s("stage counts");
-  r.total_count = rd.i64s("total counts");
-  r.ring_size = rd.i64s("window sizes");
-  r.ring_head = rd.i64s("window heads");
-  r.has_cur = rd.u8s("estimate flags");
-  r.has_prev = rd.u8s("progress flags");
-  return r;
+  for (auto* v : {&r.open_sum, &r.cur, &r.prev, &r.ring}) *v = in.get_vector<double>();
+  for (auto* v : {&r.open_count, &r.last_count, &r.total_count, &r.ring_size, &r.ring_head})
+    *v = in.get_vector<std::int64_t>();
+  r.has_cur = in.get_vector<std::uint8_t>();
+  r.has_prev = in.get_vector<std::uint8_t>();
+  in.finish();
+  try {
+    stats.set_raw(std::move(r));
+  } catch (const std::invalid_argument& e) {
+    in.fail(e.what());
+  }
+}
+
+// the method, task space and estimator the state was saved with must be this curriculum's
+void check_config(base::Section& in, const CurriculumConfig& config, const TaskSpace& space) {
+  const std::string method = in.get_string();
+  if (method != config.method) in.fail("saved with strategy '" + method + "', this curriculum is '" + config.method + "'");
+  const std::uint64_t n = in.get<std::uint64_t>();
+  if (n != static_cast<std::uint64_t>(space.num_tasks()))
+    in.fail("saved for " + std::to_string(n) + " tasks, this task space has " + std::to_string(space.num_tasks()));
+  if (in.get<std::uint64_t>() != space.fingerprint())
+    in.fail("saved for another task space (same size, different dimensions, options or ranges)");
+  const std::string est = in.get_string();
+  if (est != estimator_name(config.estimator.kind))
+    in.fail("saved with estimator '" + est + "', this curriculum uses '" + estimator_name(config.estimator.kind) + "'");
+  const std::uint64_t window = in.get<std::uint64_t>();
+  if (config.estimator.kind == EstimatorKind::Window && window != static_cast<std::uint64_t>(config.estimator.window))
+    in.fail("saved with window " + std::to_string(window) + ", this curriculum uses " + std::to_string(config.estimator.window));
+  const std::string unsampled = in.get_string();
+  if (unsampled != unsampled_name(config.estimator.unsampled))
+    in.fail("saved with unsampled policy '" + unsampled + "', this curriculum uses '" +
+            unsampled_name(config.estimator.unsampled) + "'");
+  in.finish();
+}
+
+// c_j: one finite entry >= 0 per task, summing to 1
+std::vector<double> read_distribution(base::Section& in, int num_tasks) {
+  std::vector<double> dist = in.get_vector<double>(static_cast<std::size_t>(num_tasks));
+  in.finish();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < dist.size(); ++i) {
+    if (!std::isfinite(dist[i]) || dist[i] < 0.0) in.fail("entry " + std::to_string(i) + " = " + base::num(dist[i]));
+    sum += dist[i];
+  }
+  if (std::abs(sum - 1.0) > 1e-9) in.fail("sums to " + base::num(sum) + ", not 1");
+  return dist;
 }
 
 }  // namespace
@@ -236,92 +170,61 @@ std::vector<double> Curriculum::scores() const {
   return s;
 }
 
-// layout (little-endian): magic "HERDCUR1", version, strategy, task count, task-space fingerprint,
-// estimator kind / window / unsampled policy, iteration, stage, RNG state and increment,
-// distribution, reward statistics, |GAE| statistics, then FNV-1a-64 of everything before it
+// blob (base/sections.h): "config" (method, task count, task-space fingerprint, estimator kind,
+// window, unsampled policy), "progress" (iteration, stage), "rng" (PCG32 state and increment),
+// "distribution" (c_j), "rewards" and "gae_scores" (TaskStats' raw fields)
 std::vector<std::uint8_t> Curriculum::save_state() const {
-  Writer w;
-  w.out.insert(w.out.end(), kMagic, kMagic + 8);
-  w.u64(kStateVersion);
-  w.str(config_.method);
-  w.u64(static_cast<std::uint64_t>(space_.num_tasks()));
-  w.u64(space_.fingerprint());
-  w.str(estimator_name(config_.estimator.kind));
-  w.u64(static_cast<std::uint64_t>(config_.estimator.window));
-  w.str(unsampled_name(config_.estimator.unsampled));
-  w.i64(iteration_);
-  w.i64(stage_);
-  w.u64(rng_.raw_state());
-  w.u64(rng_.raw_increment());
-  w.f64s(dist_);
+  base::SectionWriter w(kFormat);
+  w.begin("config");
+  w.put_string(config_.method);
+  w.put(static_cast<std::uint64_t>(space_.num_tasks()));
+  w.put(space_.fingerprint());
+  w.put_string(estimator_name(config_.estimator.kind));
+  w.put(static_cast<std::uint64_t>(config_.estimator.window));
+  w.put_string(unsampled_name(config_.estimator.unsampled));
+  w.begin("progress");
+  w.put(static_cast<std::int64_t>(iteration_));
+  w.put(static_cast<std::int64_t>(stage_));
+  w.begin("rng");
+  w.put(rng_.raw_state());
+  w.put(rng_.raw_increment());
+  w.begin("distribution");
+  w.put_vector(dist_);
+  w.begin("rewards");
   write_stats(w, reward_);
+  w.begin("gae_scores");
   write_stats(w, gae_);
-  w.u64(fnv1a(w.out.data(), w.out.size()));
-  return w.out;
+  const std::string blob = w.finish();
+  return std::vector<std::uint8_t>(blob.begin(), blob.end());
 }
 
 void Curriculum::load_state(const std::vector<std::uint8_t>& blob) {
-  Reader rd{blob};
-  rd.end = blob.size();
-  if (blob.size() < 8 || std::memcmp(blob.data(), kMagic, 8) != 0)
-    rd.fail("not a curriculum state (magic bytes differ from HERDCUR1)");
-  if (blob.size() < 8 + 8 + 8) rd.fail("truncated: only " + std::to_string(blob.size()) + " bytes");
-  // checksum first: any flipped byte is reported as corruption, not as a field error
-  rd.end = blob.size() - 8;
-  {
-    Reader tail{blob, rd.end, blob.size()};
-    const std::uint64_t stored = tail.u64("checksum");
-    if (stored != fnv1a(blob.data(), rd.end)) rd.fail("checksum mismatch: the blob is corrupt or truncated");
-  }
-  rd.pos = 8;
-  const std::uint64_t version = rd.u64("version");
-  if (version != kStateVersion)
-    rd.fail("version " + std::to_string(version) + " is not supported (this build reads version " +
-            std::to_string(kStateVersion) + ")");
-  const std::string strategy = rd.str("strategy");
-  if (strategy != config_.method) rd.fail("saved with strategy '" + strategy + "', this curriculum is '" + config_.method + "'");
-  const std::uint64_t n = rd.u64("task count");
-  if (n != static_cast<std::uint64_t>(space_.num_tasks()))
-    rd.fail("saved for " + std::to_string(n) + " tasks, this task space has " + std::to_string(space_.num_tasks()));
-  if (rd.u64("task-space fingerprint") != space_.fingerprint())
-    rd.fail("saved for another task space (same size, different dimensions, options or ranges)");
-  const std::string est = rd.str("estimator");
-  if (est != estimator_name(config_.estimator.kind))
-    rd.fail("saved with estimator '" + est + "', this curriculum uses '" + estimator_name(config_.estimator.kind) + "'");
-  const std::uint64_t window = rd.u64("estimator window");
-  if (config_.estimator.kind == EstimatorKind::Window && window != static_cast<std::uint64_t>(config_.estimator.window))
-    rd.fail("saved with window " + std::to_string(window) + ", this curriculum uses " + std::to_string(config_.estimator.window));
-  const std::string unsampled = rd.str("unsampled policy");
-  if (unsampled != unsampled_name(config_.estimator.unsampled))
-    rd.fail("saved with unsampled policy '" + unsampled + "', this curriculum uses '" +
-            unsampled_name(config_.estimator.unsampled) + "'");
-  const std::int64_t iteration = rd.i64("iteration");
-  const std::int64_t stage = rd.i64("stage");
+  base::SectionReader in(std::string_view(reinterpret_cast<const char*>(blob.data()), blob.size()), kFormat,
+                         "curriculum state");
+  base::Section config = in.next("config");
+  check_config(config, config_, space_);
+  base::Section progress = in.next("progress");
+  const std::int64_t iteration = progress.get<std::int64_t>();
+  const std::int64_t stage = progress.get<std::int64_t>();
+  progress.finish();
   if (iteration < 0 || stage < 0 || stage != iteration / config_.stage_length)
-    rd.fail("iteration " + std::to_string(iteration) + " and stage " + std::to_string(stage) +
-            " do not fit stage_length " + std::to_string(config_.stage_length));
-  const std::uint64_t rng_state = rd.u64("rng state");
-  const std::uint64_t rng_inc = rd.u64("rng increment");
+    progress.fail("iteration " + std::to_string(iteration) + " and stage " + std::to_string(stage) +
+                  " do not fit stage_length " + std::to_string(config_.stage_length));
+  base::Section rng_in = in.next("rng");
+  const std::uint64_t rng_state = rng_in.get<std::uint64_t>();
+  const std::uint64_t rng_inc = rng_in.get<std::uint64_t>();
+  rng_in.finish();
   Pcg32 rng;
-  if (!rng.set_raw(rng_state, rng_inc)) rd.fail("rng increment is even (not a PCG32 state)");
-  std::vector<double> dist = rd.f64s("distribution");
-  if (dist.size() != n) rd.fail("distribution has " + std::to_string(dist.size()) + " entries, expected " + std::to_string(n));
-  double sum = 0.0;
-  for (std::size_t i = 0; i < dist.size(); ++i) {
-    if (!std::isfinite(dist[i]) || dist[i] < 0.0)
-      rd.fail("distribution entry " + std::to_string(i) + " = " + base::num(dist[i]));
-    sum += dist[i];
-  }
-  if (std::abs(sum - 1.0) > 1e-9) rd.fail("distribution sums to " + base::num(sum) + ", not 1");
+  if (!rng.set_raw(rng_state, rng_inc)) rng_in.fail("rng increment is even (not a PCG32 state)");
+  base::Section dist_in = in.next("distribution");
+  std::vector<double> dist = read_distribution(dist_in, space_.num_tasks());
   TaskStats reward = reward_;
   TaskStats gae = gae_;
-  try {
-    reward.set_raw(read_stats(rd));
-    gae.set_raw(read_stats(rd));
-  } catch (const std::invalid_argument& e) {
-    rd.fail(e.what());
-  }
-  if (rd.pos != rd.end) rd.fail(std::to_string(rd.end - rd.pos) + " unexpected bytes before the checksum");
+  base::Section reward_in = in.next("rewards");
+  read_stats(reward_in, reward);
+  base::Section gae_in = in.next("gae_scores");
+  read_stats(gae_in, gae);
+  in.finish();
   // all checks passed: commit
   iteration_ = iteration;
   stage_ = stage;

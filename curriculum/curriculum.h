@@ -75,13 +75,13 @@ class Curriculum {
 
   Pcg32& rng() { return rng_; }
 
-  // checkpoint section: estimates, distribution, stage, iteration, RNG; versioned, checksummed.
-  // load_state throws std::runtime_error naming what is wrong (truncated, bad magic, version,
+  // checkpoint blob (base/sections.h): estimates, distribution, stage, iteration, RNG. load_state
+  // throws std::runtime_error naming the section and what is wrong (truncated, bad magic, version,
   // checksum, another task space or config, invalid values) and then leaves *this unchanged.
   std::vector<std::uint8_t> save_state() const;
   void load_state(const std::vector<std::uint8_t>& blob);
 
-  static constexpr std::uint32_t kStateVersion = 1;
+  static constexpr std::uint32_t kStateVersion = 2;
 
  private:
   void update_distribution();

@@ -3,11 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "base/sections.h"
 #include "base/thread_pool.h"
 #include "robot/anymal_d.h"
 #include "rl/locomotion_physics.h"
@@ -47,6 +47,16 @@ struct EnvBook {
   FeetAirTimeFiltered feet;  // legged_gym's air time (air_time_mode policy_step)
   EnvRng rng;
 };
+
+// the saved state's format; its versions before 6 were laid out before the sections
+constexpr base::RetiredVersion kRetiredStates[] = {
+    {3, "written by a Herd before the feet_slide reward term and four foot contact slots (17 Dec): start a new "
+        "run, or resume with the Herd that wrote it", "HERDLOCO3"},
+    {4, "written by a Herd before the curricula read the full-weight episode reward (21 Dec): start a new run, "
+        "or resume with the Herd that wrote it", "HERDLOCO4"},
+    {5, "written by a Herd before the saved states shared one section format (21 Dec): start a new run, or "
+        "resume with the Herd that wrote it", "HERDLOCO5"}};
+constexpr base::SectionFormat kStateFormat{"HERDLOC\n", 6, "a locomotion state", kRetiredStates};
 
 }  // namespace
 
@@ -100,6 +110,7 @@ struct LocomotionImpl {
     return t.field(t.keys()[0]);
   }
 
+  std::array<int32_t, 4> sizes() const { return {n, nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))}; }
   double dt() const { return cfg.physics_dt * cfg.decimation; }
   int max_len() const { return int(std::lround(cfg.episode_length_s / dt())); }
 
@@ -356,56 +367,50 @@ void Locomotion::step(const float* actions) {
   });
 }
 
+// blob (base/sections.h): "sizes" (envs, observations, reward terms, env record bytes as int32),
+// "book" (the EnvBook records), "obs" (the observations), "physics" (rl::Physics's own blob)
 std::string Locomotion::save_state() const {
   const LocomotionImpl& I = *impl_;
-  std::string out = "HERDLOCO5";
-  auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
-  // format 5: the header holds the sizes, the reward-term count and the per-env record size
-  const int32_t hdr[4] = {I.n, I.nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))};
-  put(hdr, sizeof hdr);
-  put(I.book.data(), I.book.size() * sizeof(EnvBook));
-  put(I.obs.data(), I.obs.size() * sizeof(float));
-  I.phys.save(out);
-  return out;
+  base::SectionWriter w(kStateFormat);
+  w.begin("sizes");
+  w.put(I.sizes());
+  w.begin("book");
+  w.put_array(I.book.data(), I.book.size());
+  w.begin("obs");
+  w.put_array(I.obs.data(), I.obs.size());
+  w.begin("physics");
+  w.put_string(I.phys.save_state());
+  return w.finish();
 }
 
 void Locomotion::load_state(const std::string& blob) {
   LocomotionImpl& I = *impl_;
-  size_t at = 0;
-  auto get = [&](void* p, size_t bytes) {
-    if (at + bytes > blob.size()) throw std::runtime_error("locomotion state: truncated blob");
-    std::memcpy(p, blob.data() + at, bytes);
-    at += bytes;
-  };
-  char magic[9];
-  get(magic, 9);
-  if (std::memcmp(magic, "HERDLOCO3", 9) == 0)
-    throw std::runtime_error("locomotion state: format 3, written by a Herd before the feet_slide reward term "
-                             "and four foot contact slots (17 Dec); this build reads format 4: start a new run, "
-                             "or resume with the Herd that wrote it");
-  if (std::memcmp(magic, "HERDLOCO4", 9) == 0)
-    throw std::runtime_error("locomotion state: format 4, written by a Herd before the curricula read the full-weight "
-                             "episode reward (21 Dec); this build reads format 5: start a new run, or resume with "
-                             "the Herd that wrote it");
-  if (std::memcmp(magic, "HERDLOCO5", 9) != 0) throw std::runtime_error("locomotion state: bad magic");
-  int32_t hdr[4];
-  get(hdr, sizeof hdr);
+  base::SectionReader r(blob, kStateFormat, "locomotion state");
+  base::Section sizes = r.next("sizes");
+  const std::array<int32_t, 4> hdr = sizes.get<std::array<int32_t, 4>>();
+  sizes.finish();
   if (hdr[0] != I.n || hdr[1] != I.nobs)
-    throw std::runtime_error("locomotion state: saved for " + std::to_string(hdr[0]) + " envs x " +
-                             std::to_string(hdr[1]) + " observations, this task has " + std::to_string(I.n) + " x " +
-                             std::to_string(I.nobs));
-  if (hdr[2] != kNumRewardTerms || hdr[3] != int32_t(sizeof(EnvBook)))
-    throw std::runtime_error("locomotion state: saved with " + std::to_string(hdr[2]) + " reward terms and " +
-                             std::to_string(hdr[3]) + "-byte env records, this build has " +
-                             std::to_string(kNumRewardTerms) + " and " + std::to_string(sizeof(EnvBook)));
+    sizes.fail("saved for " + std::to_string(hdr[0]) + " envs x " + std::to_string(hdr[1]) +
+               " observations, this task has " + std::to_string(I.n) + " x " + std::to_string(I.nobs));
+  if (hdr != I.sizes())
+    sizes.fail("saved with " + std::to_string(hdr[2]) + " reward terms and " + std::to_string(hdr[3]) +
+               "-byte env records, this build has " + std::to_string(kNumRewardTerms) + " and " +
+               std::to_string(sizeof(EnvBook)));
   std::vector<EnvBook> book(I.n);
   std::vector<float> obs(I.obs.size());
-  get(book.data(), book.size() * sizeof(EnvBook));
-  get(obs.data(), obs.size() * sizeof(float));
-  for (const EnvBook& b : book) I.source->task_info(b.task);  // throws on a task id the source lacks
-  I.phys.load(blob, at);
+  base::Section b = r.next("book");
+  b.get_array(book.data(), book.size());
+  b.finish();
+  for (const EnvBook& e : book) I.source->task_info(e.task);  // throws on a task id the source lacks
+  base::Section o = r.next("obs");
+  o.get_array(obs.data(), obs.size());
+  o.finish();
+  base::Section p = r.next("physics");
+  const std::string physics = p.get_string();
+  p.finish();
+  r.finish();
+  I.phys.load_state(physics);
   for (int e = 0; e < I.n; ++e) I.phys.set_field(e, &I.terrain->field(I.source->task_info(book[e].task).terrain));
-  if (at != blob.size()) throw std::runtime_error("locomotion state: trailing bytes");
   I.book = std::move(book);
   I.obs = std::move(obs);
 }

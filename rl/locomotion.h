@@ -305,8 +305,8 @@ class Locomotion {
   void set_penalty_scale(double k);
   double penalty_scale() const;
 
-  // every env's state, RNG and episode bookkeeping as bytes (a checkpoint's blob); load_state
-  // throws std::runtime_error on a blob of another size or layout
+  // every env's state, RNG and episode bookkeeping as a section blob (base/sections.h); load_state
+  // throws std::runtime_error on a blob of another version, size or layout, and then changes nothing
   std::string save_state() const;
   void load_state(const std::string& blob);
 

@@ -5,10 +5,10 @@
 #include "rl/locomotion_physics.h"
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "base/sections.h"
 #include "base/thread_pool.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
@@ -29,6 +29,9 @@ struct EnvOut {
 };
 
 float norm(const sim::Vec3<float>& f) { return std::sqrt(f.x * f.x + f.y * f.y + f.z * f.z); }
+
+// the scalar stepper's saved state (the engine's is sim::Engine's own)
+constexpr base::SectionFormat kScalarFormat{"HERDPHY\n", 1, "a locomotion physics blob"};
 
 }  // namespace
 
@@ -54,6 +57,9 @@ struct PhysicsImpl {
   std::unique_ptr<sim::Engine> eng;           // the engine stepper (null: the scalar one)
 
   static bool use_engine(const LocomotionConfig& c) { return c.physics == "engine"; }
+  std::array<int32_t, 6> sizes() const {
+    return {n, m->nq, m->nv, int32_t(layout.nslot * 3), int32_t(sizeof(sim::Params<float>)), int32_t(sizeof(EnvOut))};
+  }
 
   PhysicsImpl(const sim::Model& model, const LocomotionConfig& c, int num_envs, base::ThreadPool& p, double field_res)
       : m(&model), cfg(c), layout(model, sim::ContactParams{}), n(num_envs), res(field_res), pool(p) {
@@ -237,46 +243,59 @@ float Physics::touchdown_air(int e) const {
   return a[0] + a[1] + a[2] + a[3];
 }
 
-void Physics::save(std::string& out) const {
+// the scalar stepper's blob: "sizes" (envs, q, v and impulse lengths, Params and EnvOut bytes), then
+// per env e a section "env <e>": q, v, impulse, Params, EnvOut (plain data)
+std::string Physics::save_state() const {
   const PhysicsImpl& I = *impl_;
-  if (I.eng) {
-    I.eng->save(out);
-    return;
-  }
-  auto put = [&](const void* p, size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
+  if (I.eng) return I.eng->save_state();
+  base::SectionWriter w(kScalarFormat);
+  w.begin("sizes");
+  w.put(I.sizes());
   for (int e = 0; e < I.n; ++e) {
     const sim::State<float>& s = I.state[e];
-    put(s.q.data(), s.q.size() * sizeof(float));
-    put(s.v.data(), s.v.size() * sizeof(float));
-    put(s.impulse.data(), s.impulse.size() * sizeof(float));
-    put(&I.prm[e], sizeof(sim::Params<float>));
-    put(&I.out[e], sizeof(EnvOut));
+    w.begin("env " + std::to_string(e));
+    w.put_array(s.q.data(), s.q.size());
+    w.put_array(s.v.data(), s.v.size());
+    w.put_array(s.impulse.data(), s.impulse.size());
+    w.put(I.prm[e]);
+    w.put(I.out[e]);
   }
+  return w.finish();
 }
 
-void Physics::load(const std::string& blob, size_t& at) {
+void Physics::load_state(std::string_view blob) {
   PhysicsImpl& I = *impl_;
   if (I.eng) {
-    I.eng->load(blob, at);
+    I.eng->load_state(blob);
     return;
   }
-  auto get = [&](void* p, size_t bytes) {
-    if (at + bytes > blob.size()) throw std::runtime_error("locomotion state: truncated physics section");
-    std::memcpy(p, blob.data() + at, bytes);
-    at += bytes;
-  };
+  base::SectionReader r(blob, kScalarFormat, "locomotion physics state");
+  base::Section sizes = r.next("sizes");
+  if (sizes.get<std::array<int32_t, 6>>() != I.sizes())
+    sizes.fail("saved for other sizes (envs, q, v, impulse, parameter and output records) than this physics");
+  sizes.finish();
+  // read and check everything before changing the physics
+  std::vector<sim::State<float>> state = I.state;
+  std::vector<sim::Params<float>> prm(I.n);
+  std::vector<EnvOut> out(I.n);
   for (int e = 0; e < I.n; ++e) {
-    sim::State<float>& s = I.state[e];
-    get(s.q.data(), s.q.size() * sizeof(float));
-    get(s.v.data(), s.v.size() * sizeof(float));
-    get(s.impulse.data(), s.impulse.size() * sizeof(float));
-    get(&I.prm[e], sizeof(sim::Params<float>));
-    get(&I.out[e], sizeof(EnvOut));
+    sim::State<float>& s = state[e];
+    base::Section env = r.next("env " + std::to_string(e));
+    env.get_array(s.q.data(), s.q.size());
+    env.get_array(s.v.data(), s.v.size());
+    env.get_array(s.impulse.data(), s.impulse.size());
+    prm[e] = env.get<sim::Params<float>>();
+    out[e] = env.get<EnvOut>();
+    env.finish();
     for (size_t i = 0; i < s.q.size(); ++i)
-      if (!std::isfinite(s.q[i])) throw std::runtime_error("locomotion state: env " + std::to_string(e) + " has a non-finite q");
+      if (!std::isfinite(s.q[i])) env.fail("q[" + std::to_string(i) + "] is not finite");
     for (size_t i = 0; i < s.v.size(); ++i)
-      if (!std::isfinite(s.v[i])) throw std::runtime_error("locomotion state: env " + std::to_string(e) + " has a non-finite v");
+      if (!std::isfinite(s.v[i])) env.fail("v[" + std::to_string(i) + "] is not finite");
   }
+  r.finish();
+  I.state = std::move(state);
+  I.prm = std::move(prm);
+  I.out = std::move(out);
 }
 
 std::array<bool, 4> Physics::foot_contact(int e) const {

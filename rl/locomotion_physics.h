@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "rl/locomotion.h"
 #include "sim/heightfield.h"
@@ -56,10 +57,10 @@ class Physics {
   float touchdown_air(int e) const;        // s: the summed air time those touchdowns ended
   std::array<bool, 4> foot_contact(int e) const;  // LF, RF, LH, RH in contact at the last physics step
 
-  // appends every env's physics state; load reads it back at `at` (advances it), throwing
-  // std::runtime_error on a truncated blob or a non-finite value
-  void save(std::string& out) const;
-  void load(const std::string& blob, size_t& at);
+  // every env's physics state as a section blob (base/sections.h); load_state throws
+  // std::runtime_error on a blob of another layout or size, or a non-finite value
+  std::string save_state() const;
+  void load_state(std::string_view blob);
 
  private:
   std::unique_ptr<PhysicsImpl> impl_;

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
 #include "base/format.h"
+#include "base/sections.h"
 #include "base/thread_pool.h"
 #include "sim/aosoa.h"
 #include "sim/collision_lane.h"
@@ -20,7 +20,9 @@ namespace sim {
 namespace {
 
 constexpr int W = kLaneWidth;
-const char kMagic[] = "herd.engine.v1";
+constexpr base::RetiredVersion kRetired[] = {
+    {1, "the herd.engine.v1 layout, before the saved states shared one section format (21 Dec 2026)", "herd.engine.v1"}};
+constexpr base::SectionFormat kFormat{"HERDENG\n", 2, "an engine blob", kRetired};
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("engine config: " + what);
@@ -162,6 +164,53 @@ struct EngineImpl {
       ff_out[i] = 0.0f, fc_out[i] = 0, air[i] = 0.0f, prev_contact[i] = 0, td_out[i] = 0, tda_out[i] = 0.0f;
     }
     contacts_out[e] = 0;
+  }
+
+  // ---- the saved state of one env: q, v, impulse, Params, foot air times ----
+  std::array<std::int32_t, 5> sizes() const { return {n, m.nq, m.nv, lay.nslot, nfoot}; }
+  int values_per_env() const { return m.nq + m.nv + 3 * lay.nslot + 4 + nfoot; }
+
+  void env_values(int e, std::vector<float>& buf) const {
+    const State<Lane>& s = state[e / W];
+    const int l = e % W;
+    buf.clear();
+    for (const Lane& x : s.q) buf.push_back(x[l]);
+    for (const Lane& x : s.v) buf.push_back(x[l]);
+    for (const Lane& x : s.impulse) buf.push_back(x[l]);
+    Params<float> p;
+    get_lane(params[e / W], l, p);
+    buf.insert(buf.end(), {p.mu, p.added_base_mass, p.kp, p.kd});
+    for (int f = 0; f < nfoot; ++f) buf.push_back(air[std::size_t(e) * nfoot + f]);
+  }
+
+  // the name of value k of an env's saved values
+  std::string value_name(int k) const {
+    if (k < m.nq) return "q[" + std::to_string(k) + "]";
+    if ((k -= m.nq) < m.nv) return "v[" + std::to_string(k) + "]";
+    if ((k -= m.nv) < 3 * lay.nslot) return "impulse[" + std::to_string(k) + "]";
+    if ((k -= 3 * lay.nslot) < 4) return std::string("params.") + (k == 0 ? "mu" : k == 1 ? "added_base_mass" : k == 2 ? "kp" : "kd");
+    return "foot_air_time[" + std::to_string(k - 4) + "]";
+  }
+
+  // env e (and its padding copies) from its saved values x and foot contacts; clears its outputs
+  void set_env(int e, const float* x, const std::uint8_t* contact) {
+    const int pk = m.nq + m.nv + 3 * lay.nslot;
+    const Params<float> p{x[pk], x[pk + 1], x[pk + 2], x[pk + 3]};
+    for_copies(e, [&](int y) {
+      State<Lane>& s = state[y / W];
+      const int l = y % W;
+      for (int i = 0; i < m.nq; ++i) s.q[i].set(l, x[i]);
+      for (int i = 0; i < m.nv; ++i) s.v[i].set(l, x[m.nq + i]);
+      for (int i = 0; i < 3 * lay.nslot; ++i) s.impulse[i].set(l, x[m.nq + m.nv + i]);
+      set_lane(params[y / W], l, p);
+      mirror_out(y / W, l, y);
+      clear_outputs(y);
+      for (int f = 0; f < nfoot; ++f) {
+        air[std::size_t(y) * nfoot + f] = x[pk + 4 + f];
+        prev_contact[std::size_t(y) * nfoot + f] = contact[f] != 0;
+      }
+    });
+    scan(e);
   }
 
   // decimation physics steps of block b on part p's scratch
@@ -415,99 +464,50 @@ int Engine::contacts(int e) const {
   return impl_->contacts_out[e];
 }
 
-// blob: magic, then the sizes (envs, nq, nv, nslot, feet) as int32, then per env: q, v, impulse,
-// Params (mu, added_base_mass, kp, kd), foot air time (feet floats) and foot contact (feet bytes)
-void Engine::save(std::string& out) const {
+// blob (base/sections.h): "sizes" (envs, nq, nv, contact slots, feet as int32), then per env e a
+// section "env <e>": q, v, impulse, Params (mu, added_base_mass, kp, kd), foot air times as floats,
+// then foot contact as bytes
+std::string Engine::save_state() const {
   const EngineImpl& I = *impl_;
-  const Model& m = I.m;
-  auto put = [&](const void* p, std::size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
-  put(kMagic, sizeof(kMagic));
-  const std::int32_t sizes[5] = {I.n, m.nq, m.nv, I.lay.nslot, I.nfoot};
-  put(sizes, sizeof(sizes));
+  base::SectionWriter w(kFormat);
+  w.begin("sizes");
+  w.put(I.sizes());
   std::vector<float> buf;
   for (int e = 0; e < I.n; ++e) {
-    const State<Lane>& s = I.state[e / W];
-    const int l = e % W;
-    buf.clear();
-    for (const Lane& x : s.q) buf.push_back(x[l]);
-    for (const Lane& x : s.v) buf.push_back(x[l]);
-    for (const Lane& x : s.impulse) buf.push_back(x[l]);
-    const Params<float> p = params(e);
-    buf.insert(buf.end(), {p.mu, p.added_base_mass, p.kp, p.kd});
-    for (int f = 0; f < I.nfoot; ++f) buf.push_back(I.air[std::size_t(e) * I.nfoot + f]);
-    put(buf.data(), buf.size() * sizeof(float));
-    put(I.prev_contact.data() + std::size_t(e) * I.nfoot, I.nfoot);
+    I.env_values(e, buf);
+    w.begin("env " + std::to_string(e));
+    w.put_array(buf.data(), buf.size());
+    w.put_array(I.prev_contact.data() + std::size_t(e) * I.nfoot, std::size_t(I.nfoot));
   }
+  return w.finish();
 }
 
-void Engine::load(const std::string& blob, std::size_t& at) {
+void Engine::load_state(std::string_view blob) {
   EngineImpl& I = *impl_;
-  const Model& m = I.m;
-  std::size_t pos = at;
-  auto get = [&](void* p, std::size_t bytes, const std::string& what) {
-    if (pos + bytes > blob.size() || pos + bytes < pos)
-      throw std::runtime_error("engine load: truncated blob at byte " + std::to_string(pos) + " (" + what + ": " +
-                               std::to_string(bytes) + " bytes needed, " + std::to_string(blob.size() - std::min(pos, blob.size())) +
-                               " left)");
-    std::memcpy(p, blob.data() + pos, bytes);
-    pos += bytes;
-  };
-  char magic[sizeof(kMagic)];
-  get(magic, sizeof(magic), "header");
-  if (std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw std::runtime_error("engine load: not an engine blob (no '" + std::string(kMagic) + "' header at byte " +
-                             std::to_string(at) + ")");
-  std::int32_t sizes[5];
-  get(sizes, sizeof(sizes), "sizes");
-  const std::int32_t want[5] = {I.n, m.nq, m.nv, I.lay.nslot, I.nfoot};
+  base::SectionReader r(blob, kFormat, "engine state");
+  base::Section sizes = r.next("sizes");
+  const auto saved = sizes.get<std::array<std::int32_t, 5>>();
+  sizes.finish();
+  const std::array<std::int32_t, 5> want = I.sizes();
   const char* names[5] = {"envs", "nq", "nv", "contact slots", "feet"};
   for (int i = 0; i < 5; ++i)
-    if (sizes[i] != want[i])
-      throw std::runtime_error("engine load: the blob has " + std::to_string(sizes[i]) + " " + names[i] +
-                               ", this engine " + std::to_string(want[i]));
+    if (saved[i] != want[i])
+      sizes.fail("the blob has " + std::to_string(saved[i]) + " " + names[i] + ", this engine " + std::to_string(want[i]));
   // read and check everything before changing the engine
-  const int per = m.nq + m.nv + 3 * I.lay.nslot + 4 + I.nfoot;
+  const int per = I.values_per_env();
   std::vector<float> vals(std::size_t(I.n) * per);
   std::vector<std::uint8_t> contact(std::size_t(I.n) * I.nfoot);
   for (int e = 0; e < I.n; ++e) {
-    const std::string env = "env " + std::to_string(e);
+    base::Section env = r.next("env " + std::to_string(e));
     float* x = vals.data() + std::size_t(e) * per;
-    get(x, per * sizeof(float), env + " state");
-    get(contact.data() + std::size_t(e) * I.nfoot, I.nfoot, env + " foot contact");
+    env.get_array(x, std::size_t(per));
+    env.get_array(contact.data() + std::size_t(e) * I.nfoot, std::size_t(I.nfoot));
+    env.finish();
     for (int i = 0; i < per; ++i)
-      if (!std::isfinite(x[i])) {
-        std::string field;
-        int k = i;
-        if (k < m.nq) field = "q[" + std::to_string(k) + "]";
-        else if ((k -= m.nq) < m.nv) field = "v[" + std::to_string(k) + "]";
-        else if ((k -= m.nv) < 3 * I.lay.nslot) field = "impulse[" + std::to_string(k) + "]";
-        else if ((k -= 3 * I.lay.nslot) < 4) field = std::string("params.") + (k == 0 ? "mu" : k == 1 ? "added_base_mass" : k == 2 ? "kp" : "kd");
-        else field = "foot_air_time[" + std::to_string(k - 4) + "]";
-        throw std::runtime_error("engine load: " + env + ": " + field + " = " + base::num_float(x[i]) +
-                                 " (not finite)");
-      }
+      if (!std::isfinite(x[i])) env.fail(I.value_name(i) + " = " + base::num_float(x[i]) + " (not finite)");
   }
-  for (int e = 0; e < I.n; ++e) {
-    const float* x = vals.data() + std::size_t(e) * per;
-    const Params<float> p{x[m.nq + m.nv + 3 * I.lay.nslot], x[m.nq + m.nv + 3 * I.lay.nslot + 1],
-                          x[m.nq + m.nv + 3 * I.lay.nslot + 2], x[m.nq + m.nv + 3 * I.lay.nslot + 3]};
-    I.for_copies(e, [&](int y) {
-      State<Lane>& s = I.state[y / W];
-      const int l = y % W;
-      for (int i = 0; i < m.nq; ++i) s.q[i].set(l, x[i]);
-      for (int i = 0; i < m.nv; ++i) s.v[i].set(l, x[m.nq + i]);
-      for (int i = 0; i < 3 * I.lay.nslot; ++i) s.impulse[i].set(l, x[m.nq + m.nv + i]);
-      set_lane(I.params[y / W], l, p);
-      I.mirror_out(y / W, l, y);
-      I.clear_outputs(y);
-      for (int f = 0; f < I.nfoot; ++f) {
-        I.air[std::size_t(y) * I.nfoot + f] = x[per - I.nfoot + f];
-        I.prev_contact[std::size_t(y) * I.nfoot + f] = contact[std::size_t(e) * I.nfoot + f] != 0;
-      }
-    });
-    I.scan(e);
-  }
-  at = pos;
+  r.finish();
+  for (int e = 0; e < I.n; ++e) I.set_env(e, vals.data() + std::size_t(e) * per, contact.data() + std::size_t(e) * I.nfoot);
 }
 
 EngineProfile Engine::profile() const {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/heightfield.h"
@@ -114,10 +115,10 @@ class Engine {
   int contacts(int e) const;
 
   // ---- resume ----
-  // appends every env's State, Params and foot air-time state; load reads them back (advances at),
-  // throwing std::runtime_error on a truncated blob or a non-finite value, naming the env and field
-  void save(std::string& out) const;
-  void load(const std::string& blob, std::size_t& at);
+  // every env's State, Params and foot air-time state as a section blob (base/sections.h); load_state
+  // reads it back or throws std::runtime_error naming the section (env) and field, engine unchanged
+  std::string save_state() const;
+  void load_state(std::string_view blob);
 
   // heap bytes of State + scratch per env (blocks / N)
   std::size_t bytes_per_env() const;

@@ -1,4 +1,5 @@
-// Save and resume PPO: a binary file of named, checksummed sections, written atomically.
+// Save and resume PPO: a section blob (base/sections.h) of the networks, optimizer, normalizers and
+// schedule, written atomically.
 #pragma once
 #include <string>
 #include <string_view>
@@ -7,17 +8,15 @@
 
 namespace rl {
 
-// File layout (little-endian):
-//   header:  magic "HERDPPO\n" (8) | u32 version | u32 section count | u32 CRC-32 of the 16 bytes before
-//   section: u32 name length | name | u64 payload length | payload | u32 CRC-32 of name and payload
-// Sections, in order: "shape" (scalar size, observation / action sizes, hidden widths, normalization
-// flag), "actor", "critic", "std" (parameters), "optimizer" (Adam step count, m, v), "normalizer"
-// (count, mean, var of each normalizer present), "schedule" (learning rate, iteration), "user"
-// (the caller's opaque bytes: curriculum, RNG state, ...).
+// File layout: base/sections.h's, magic "HERDPPO\n". Sections, in order: "shape" (scalar size,
+// observation / action sizes, hidden widths, normalization flag), "actor", "critic", "std"
+// (parameters), "optimizer" (Adam step count, m, v), "normalizer" (count, mean, var of each
+// normalizer present), "schedule" (learning rate, iteration), "user" (the caller's opaque bytes:
+// curriculum, RNG state, ...).
 inline constexpr uint32_t kCheckpointVersion = 1;
 
-// writes path + ".tmp", fsyncs it, renames it over path and fsyncs the folder: an existing
-// checkpoint at path is replaced whole or not at all. Throws std::runtime_error naming the file.
+// writes the file atomically (base::write_file_atomically): an existing checkpoint at path is
+// replaced whole or not at all. Throws std::runtime_error naming the file.
 template <class S>
 void save_checkpoint(const std::string& path, const Ppo<S>& ppo, std::string_view user_blob = {});
 

@@ -4,38 +4,34 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
 
 #include "base/format.h"
+#include "base/sections.h"
 
 namespace rl {
 
 namespace {
 
-// length-prefixed little blocks of plain values (the checkpoint sections of this file)
+// the saved states of this file (base/sections.h): one section per field
+constexpr base::SectionFormat kGaeFormat{"HERDGAE\n", 1, "a |GAE| scores state"};
+constexpr base::SectionFormat kStageLogFormat{"HERDSTG\n", 1, "a stage log state"};
+
+// a section holding one vector of exactly n entries
 template <class T>
-void put_vec(std::string& out, const std::vector<T>& v) {
-  const uint64_t n = v.size();
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  if (n) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+std::vector<T> read_vector(base::SectionReader& r, const char* name, size_t n) {
+  base::Section s = r.next(name);
+  std::vector<T> v = s.get_vector<T>(n);
+  s.finish();
+  return v;
 }
 
 template <class T>
-std::vector<T> get_vec(const std::string& blob, size_t& at, size_t expected, const char* what) {
-  uint64_t n = 0;
-  if (at + sizeof n > blob.size()) throw std::runtime_error(std::string("truncated before ") + what);
-  std::memcpy(&n, blob.data() + at, sizeof n);
-  at += sizeof n;
-  if (n != expected)
-    throw std::runtime_error(std::string(what) + ": " + std::to_string(n) + " entries, this run has " + std::to_string(expected));
-  if (n * sizeof(T) > blob.size() - at) throw std::runtime_error(std::string("truncated in ") + what);
-  std::vector<T> v(n);
-  if (n) std::memcpy(v.data(), blob.data() + at, n * sizeof(T));
-  at += n * sizeof(T);
-  return v;
+void write_vector(base::SectionWriter& w, const char* name, const std::vector<T>& v) {
+  w.begin(name);
+  w.put_vector(v);
 }
 
 void check_finite(const std::vector<double>& v, const char* what) {
@@ -70,17 +66,17 @@ void AbsGaeScores::add_rollout(int T, int N, const float* returns, const float* 
 }
 
 std::string AbsGaeScores::save_state() const {
-  std::string out;
-  put_vec(out, sum_);
-  put_vec(out, count_);
-  return out;
+  base::SectionWriter w(kGaeFormat);
+  write_vector(w, "sums", sum_);
+  write_vector(w, "counts", count_);
+  return w.finish();
 }
 
 void AbsGaeScores::load_state(const std::string& blob) {
-  size_t at = 0;
-  std::vector<double> sum = get_vec<double>(blob, at, sum_.size(), "|GAE| sums");
-  std::vector<int64_t> count = get_vec<int64_t>(blob, at, count_.size(), "|GAE| counts");
-  if (at != blob.size()) throw std::runtime_error("|GAE| scores: unexpected bytes at the end");
+  base::SectionReader r(blob, kGaeFormat, "|GAE| scores");
+  std::vector<double> sum = read_vector<double>(r, "sums", sum_.size());
+  std::vector<int64_t> count = read_vector<int64_t>(r, "counts", count_.size());
+  r.finish();
   for (size_t i = 0; i < sum.size(); ++i)
     if (!std::isfinite(sum[i]) || sum[i] < 0 || count[i] < 0)
       throw std::runtime_error(fmt::format("|GAE| scores: env {} has sum {} over {} steps", i, sum[i], count[i]));
@@ -177,7 +173,6 @@ void StageLog::end_stage(const curriculum::Curriculum& cur, const std::vector<do
 }
 
 std::string StageLog::save_state() const {
-  std::string out;
   std::vector<int64_t> tasks, steps;
   std::vector<double> sums;
   for (const auto& tr : trackers_) {
@@ -186,36 +181,36 @@ std::string StageLog::save_state() const {
     steps.push_back(r.vx_steps), steps.push_back(r.wz_steps);
     sums.push_back(r.vx_sum), sums.push_back(r.wz_sum), sums.push_back(r.reward);
   }
-  put_vec(out, tasks);
-  put_vec(out, steps);
-  put_vec(out, sums);
-  put_vec(out, count_);
-  put_vec(out, reward_);
-  put_vec(out, epte_vx_);
-  put_vec(out, epte_wz_);
-  put_vec(out, alive_);
-  put_vec(out, status_);
-  const std::vector<double> last = {success_rate_, double(last_episodes_)};
-  put_vec(out, last);
-  put_vec(out, partial_);  // since init_at_random_ep_len; an older blob ends before it
-  return out;
+  base::SectionWriter w(kStageLogFormat);
+  write_vector(w, "tracker_tasks", tasks);
+  write_vector(w, "tracker_steps", steps);
+  write_vector(w, "tracker_sums", sums);
+  write_vector(w, "partial", partial_);
+  write_vector(w, "counts", count_);
+  write_vector(w, "rewards", reward_);
+  write_vector(w, "epte_vx", epte_vx_);
+  write_vector(w, "epte_wz", epte_wz_);
+  write_vector(w, "alive", alive_);
+  write_vector(w, "status", status_);
+  write_vector(w, "last_stage", std::vector<double>{success_rate_, double(last_episodes_)});
+  return w.finish();
 }
 
 void StageLog::load_state(const std::string& blob) {
   const size_t E = trackers_.size(), N = num_tasks_;
-  size_t at = 0;
-  const auto tasks = get_vec<int64_t>(blob, at, E, "stage log: tracker tasks");
-  const auto steps = get_vec<int64_t>(blob, at, 2 * E, "stage log: tracker steps");
-  const auto sums = get_vec<double>(blob, at, 3 * E, "stage log: tracker sums");
-  auto count = get_vec<int64_t>(blob, at, N, "stage log: episode counts");
-  auto reward = get_vec<double>(blob, at, N, "stage log: reward sums");
-  auto vx = get_vec<double>(blob, at, N, "stage log: EPTE-SP v_x sums");
-  auto wz = get_vec<double>(blob, at, N, "stage log: EPTE-SP w_z sums");
-  auto alive = get_vec<double>(blob, at, N, "stage log: alive step sums");
-  auto status = get_vec<int8_t>(blob, at, N, "stage log: task statuses");
-  const auto last = get_vec<double>(blob, at, 2, "stage log: last stage");
-  auto partial = at < blob.size() ? get_vec<int8_t>(blob, at, E, "stage log: partial episodes") : std::vector<int8_t>(E, 0);
-  if (at != blob.size()) throw std::runtime_error("stage log: unexpected bytes at the end");
+  base::SectionReader r(blob, kStageLogFormat, "stage log");
+  const auto tasks = read_vector<int64_t>(r, "tracker_tasks", E);
+  const auto steps = read_vector<int64_t>(r, "tracker_steps", 2 * E);
+  const auto sums = read_vector<double>(r, "tracker_sums", 3 * E);
+  auto partial = read_vector<int8_t>(r, "partial", E);
+  auto count = read_vector<int64_t>(r, "counts", N);
+  auto reward = read_vector<double>(r, "rewards", N);
+  auto vx = read_vector<double>(r, "epte_vx", N);
+  auto wz = read_vector<double>(r, "epte_wz", N);
+  auto alive = read_vector<double>(r, "alive", N);
+  auto status = read_vector<int8_t>(r, "status", N);
+  const auto last = read_vector<double>(r, "last_stage", 2);
+  r.finish();
   for (const auto* v : {&reward, &vx, &wz, &alive}) check_finite(*v, "stage log: a sum");
   for (size_t t = 0; t < N; ++t)
     if (count[t] < 0 || status[t] < -1 || status[t] > 1)

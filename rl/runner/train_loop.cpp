@@ -6,12 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include "base/format.h"
+#include "base/sections.h"
 #include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
 #include "robot/anymal_d.h"
@@ -130,70 +130,60 @@ IterationStats Trainer::iterate() {
 
 namespace {
 
-// the user blob: length-prefixed sections (PPO RNG, curriculum, episode buffers, env)
-void put_section(std::string& out, const std::string& s) {
-  const uint64_t n = s.size();
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out += s;
-}
-std::string get_section(const std::string& blob, size_t& at, const std::string& file, const char* what) {
-  uint64_t n = 0;
-  if (at + sizeof n > blob.size()) throw std::runtime_error(file + ": checkpoint user blob truncated before " + what);
-  std::memcpy(&n, blob.data() + at, sizeof n);
-  at += sizeof n;
-  if (n > blob.size() - at) throw std::runtime_error(file + ": checkpoint user blob truncated in " + what);
-  std::string s = blob.substr(at, n);
-  at += n;
-  return s;
-}
+// the checkpoint's user blob (base/sections.h): "rng" (PPO's RNG), "curriculum", "episodes" (the
+// last 100 episodes' rewards and lengths), "env", "gae_scores", "stage_log" (each its own blob)
+constexpr base::RetiredVersion kRetiredTrainStates[] = {
+    {1, "the HERDTRAIN1 layout, before the saved states shared one section format (21 Dec 2026): start a new "
+        "run, or resume with the Herd that wrote it", "HERDTRAIN1"}};
+constexpr base::SectionFormat kTrainFormat{"HERDTRN\n", 2, "a herd train state", kRetiredTrainStates};
 
 }  // namespace
 
 void Trainer::save(const std::string& path) const {
-  std::string blob = "HERDTRAIN1";
-  put_section(blob, rng_.state());
+  base::SectionWriter w(kTrainFormat);
+  w.begin("rng");
+  w.put_string(rng_.state());
   const std::vector<uint8_t> cs = cur_->save_state();
-  put_section(blob, std::string(cs.begin(), cs.end()));
-  std::string buf;
-  for (size_t i = 0; i < rew_buffer_.size(); ++i) {
-    const double p[2] = {rew_buffer_[i], len_buffer_[i]};
-    buf.append(reinterpret_cast<const char*>(p), sizeof p);
-  }
-  put_section(blob, buf);
-  put_section(blob, env_->save_state());
-  // later sections (a checkpoint without them loads with fresh |GAE| sums and stage log)
-  put_section(blob, gae_scores_->save_state());
-  put_section(blob, stage_log_->save_state());
-  rl::save_checkpoint(path, *ppo_, blob);
+  w.begin("curriculum");
+  w.put_vector(cs);
+  w.begin("episodes");
+  w.put_vector(std::vector<double>(rew_buffer_.begin(), rew_buffer_.end()));
+  w.put_vector(std::vector<double>(len_buffer_.begin(), len_buffer_.end()));
+  w.begin("env");
+  w.put_string(env_->save_state());
+  w.begin("gae_scores");
+  w.put_string(gae_scores_->save_state());
+  w.begin("stage_log");
+  w.put_string(stage_log_->save_state());
+  rl::save_checkpoint(path, *ppo_, w.finish());
 }
 
 void Trainer::load(const std::string& path) {
   const std::string blob = rl::load_checkpoint(path, *ppo_);
-  if (blob.compare(0, 10, "HERDTRAIN1") != 0)
-    throw std::runtime_error(path + ": the checkpoint's user blob is not a herd train state");
-  size_t at = 10;
   try {
-    rng_.set_state(get_section(blob, at, path, "the PPO RNG"));
-    const std::string cs = get_section(blob, at, path, "the curriculum");
-    cur_->load_state(std::vector<uint8_t>(cs.begin(), cs.end()));
-    const std::string buf = get_section(blob, at, path, "the episode buffers");
-    rew_buffer_.clear(), len_buffer_.clear();
-    for (size_t i = 0; i + 16 <= buf.size(); i += 16) {
-      double p[2];
-      std::memcpy(p, buf.data() + i, sizeof p);
-      rew_buffer_.push_back(p[0]), len_buffer_.push_back(p[1]);
-    }
-    env_->load_state(get_section(blob, at, path, "the env state"));
-    if (at < blob.size()) {
-      gae_scores_->load_state(get_section(blob, at, path, "the |GAE| scores"));
-      stage_log_->load_state(get_section(blob, at, path, "the stage log"));
-    } else {
-      // an older checkpoint: the open episodes' trackers restart at their current task
-      *gae_scores_ = AbsGaeScores(cfg_.num_envs);
-      *stage_log_ = StageLog(cur_->space(), cfg_.num_envs, env_->max_episode_length());
-      for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e));
-    }
-    if (at != blob.size()) throw std::runtime_error(path + ": unexpected bytes after the checkpoint's user blob sections");
+    base::SectionReader r(blob, kTrainFormat, "the checkpoint's user blob");
+    // one string per section, each checked by its owner below
+    auto string_of = [&r](const char* name) {
+      base::Section s = r.next(name);
+      std::string v = s.get_string();
+      s.finish();
+      return v;
+    };
+    rng_.set_state(string_of("rng"));
+    base::Section cs = r.next("curriculum");
+    cur_->load_state(cs.get_vector<uint8_t>());
+    cs.finish();
+    base::Section ep = r.next("episodes");
+    const std::vector<double> rew = ep.get_vector<double>();
+    const std::vector<double> len = ep.get_vector<double>(rew.size());
+    ep.finish();
+    if (rew.size() > 100) ep.fail(std::to_string(rew.size()) + " episodes, the buffers hold 100");
+    env_->load_state(string_of("env"));
+    gae_scores_->load_state(string_of("gae_scores"));
+    stage_log_->load_state(string_of("stage_log"));
+    r.finish();
+    rew_buffer_.assign(rew.begin(), rew.end());
+    len_buffer_.assign(len.begin(), len.end());
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

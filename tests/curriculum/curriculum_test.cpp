@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+
+#include "tests/support/sections_edit.h"
 
 using namespace curriculum;
 
@@ -30,12 +33,8 @@ std::string load_error(Curriculum& c, const std::vector<std::uint8_t>& blob) {
   return "";
 }
 
-// recompute the trailing FNV-1a checksum after editing a blob on purpose
-void reseal(std::vector<std::uint8_t>& b) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (std::size_t i = 0; i + 8 < b.size(); ++i) h = (h ^ b[i]) * 1099511628211ULL;
-  for (int i = 0; i < 8; ++i) b[b.size() - 8 + i] = static_cast<std::uint8_t>(h >> (8 * i));
-}
+std::string as_string(const std::vector<std::uint8_t>& b) { return std::string(b.begin(), b.end()); }
+std::vector<std::uint8_t> as_bytes(const std::string& s) { return std::vector<std::uint8_t>(s.begin(), s.end()); }
 
 // feed a few stages of rewards where task t improves by t per stage
 void feed(Curriculum& c, int iterations) {
@@ -193,26 +192,27 @@ TEST(Curriculum, CorruptStateErrors) {
 
   std::vector<std::uint8_t> blob = good;
   blob.resize(blob.size() / 2);
-  EXPECT_NE(load_error(b, blob).find("checksum mismatch"), std::string::npos);
+  EXPECT_NE(load_error(b, blob).find("truncated in section '"), std::string::npos);
   blob = {good.begin(), good.begin() + 12};
-  EXPECT_NE(load_error(b, blob).find("truncated"), std::string::npos);
-  EXPECT_NE(load_error(b, {}).find("magic"), std::string::npos);
+  EXPECT_NE(load_error(b, blob).find("truncated in section 'header'"), std::string::npos);
+  EXPECT_NE(load_error(b, {}).find("truncated in section 'header'"), std::string::npos);
   blob = good;
   blob[0] = 'X';
   EXPECT_NE(load_error(b, blob).find("magic"), std::string::npos);
   blob = good;
-  blob[blob.size() / 2] ^= 0x10;
-  EXPECT_NE(load_error(b, blob).find("checksum mismatch"), std::string::npos);
-  blob = good;
-  blob[8] = 9;  // version 9, resealed
-  reseal(blob);
+  blob[blob.size() - 6] ^= 0x10;  // inside the last section's payload
+  EXPECT_NE(load_error(b, blob).find("section 'gae_scores': checksum mismatch"), std::string::npos);
+  blob = as_bytes(test_support::set_version(as_string(good), 9));
   EXPECT_NE(load_error(b, blob).find("version 9 is not supported"), std::string::npos);
-  // a truncated field behind a valid checksum names the field
-  blob = {good.begin(), good.begin() + 40};
-  blob.resize(48);
-  reseal(blob);
+  blob = as_bytes("HERDCUR1" + std::string(40, '\0'));  // the layout before the sections
+  EXPECT_NE(load_error(b, blob).find("version 1 is not supported (this build reads version 2)"), std::string::npos);
+  // a truncated field behind a valid checksum names the section
+  blob = as_bytes(test_support::edit_section(as_string(good), "config", [](std::string& p) { p.resize(10); }));
   const std::string e = load_error(b, blob);
-  EXPECT_NE(e.find("truncated while reading"), std::string::npos) << e;
+  EXPECT_NE(e.find("curriculum state: section 'config': truncated"), std::string::npos) << e;
+  // another distribution, resealed: its values are checked too
+  blob = as_bytes(test_support::poke(as_string(good), "distribution", 8, -0.5));
+  EXPECT_NE(load_error(b, blob).find("section 'distribution': entry 0 = -0.5"), std::string::npos) << load_error(b, blob);
   // a valid blob of another config
   Curriculum alp(TaskSpace(experiment_a_config()), config("alp"));
   EXPECT_NE(load_error(alp, good).find("strategy 'lp'"), std::string::npos);

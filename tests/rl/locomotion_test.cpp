@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "rl/locomotion.h"
 #include "robot/anymal_d.h"
+#include "tests/support/sections_edit.h"
 
 namespace {
 
@@ -273,23 +276,28 @@ void saved_state_continues_exactly(const char* physics) {
   rl::Locomotion other(c, world().model, world().terrain, 3, 1, src);
   EXPECT_THROW(other.load_state(a.save_state()), std::runtime_error);
   EXPECT_THROW(b.load_state("garbage"), std::runtime_error);
-  // an older format, or another reward-term count, is refused with its reason
-  std::string blob = a.save_state();
-  blob[8] = '3';
-  try {
-    b.load_state(blob);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("format 3"), std::string::npos) << e.what();
+  // an older format, a newer version or another reward-term count is refused with its reason, and
+  // the failed loads change nothing
+  const std::string before = b.save_state();
+  const std::string blob = a.save_state();
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"HERDLOCO3" + blob.substr(9), "version 3 is not supported (this build reads version 6): written by a Herd "
+                                     "before the feet_slide reward term"},
+      {"HERDLOCO4" + blob.substr(9), "version 4 is not supported"},
+      {"HERDLOCO5" + blob.substr(9), "version 5 is not supported"},
+      {test_support::set_version(blob, 7), "version 7 is not supported"},
+      {test_support::poke(blob, "sizes", 8, int32_t(rl::kNumRewardTerms - 1)),
+       "section 'sizes': saved with " + std::to_string(rl::kNumRewardTerms - 1) + " reward terms"},
+      {test_support::edit_section(blob, "physics", [](std::string& p) { p[p.size() / 2] ^= 1; }), "checksum mismatch"}};
+  for (const auto& [bytes, why] : refused) {
+    try {
+      b.load_state(bytes);
+      ADD_FAILURE() << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
   }
-  blob = a.save_state();
-  blob[9 + 8] = char(rl::kNumRewardTerms - 1);  // hdr[2], little-endian
-  try {
-    b.load_state(blob);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("reward terms"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(b.save_state(), before);
 }
 
 TEST(Locomotion, HeightScanObservation) {

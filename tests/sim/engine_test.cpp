@@ -16,6 +16,7 @@
 #include "sim/lane.h"
 #include "sim/step.h"
 #include "terrain/generators.h"
+#include "tests/support/sections_edit.h"
 
 // heap allocations counted while `counting` is set (the engine's step must not allocate)
 namespace {
@@ -252,16 +253,14 @@ std::string run(int n, int threads, int policy_steps, bool contacts = true, base
     sc.targets(t, tg);
     eng.step(tg.data());
   }
-  std::string blob;
-  eng.save(blob);
-  return blob;
+  return eng.save_state();
 }
 
-// the per-env part of a save blob: header (magic + 5 int32), then equal-sized env records
-std::string env_records(const std::string& blob, int n, int first) {
-  const std::size_t header = sizeof("herd.engine.v1") + 5 * sizeof(std::int32_t);
-  const std::size_t per = (blob.size() - header) / std::size_t(n);
-  return blob.substr(header, per * std::size_t(first));
+// the records of envs 0 .. first - 1 of a saved state (sections "env <e>")
+std::string env_records(const std::string& blob, int first) {
+  std::string out;
+  for (int e = 0; e < first; ++e) out += test_support::section_payload(blob, "env " + std::to_string(e));
+  return out;
 }
 
 }  // namespace
@@ -273,7 +272,7 @@ TEST(Engine, ThreadsAndEnvCountDoNotChangeResults) {
   const std::string two = run(1000, 2, 4);
   EXPECT_TRUE(one == two) << "1 vs 2 threads";
   const std::string big = run(1024, 2, 4);
-  EXPECT_TRUE(env_records(one, 1000, 1000) == env_records(big, 1024, 1000)) << "N = 1000 vs 1024";
+  EXPECT_TRUE(env_records(one, 1000) == env_records(big, 1000)) << "N = 1000 vs 1024";
   // a pool handed in (the run's one pool) gives the same bits as the engine's own
   base::ThreadPool shared(3);
   EXPECT_TRUE(run(1000, 1, 4, true, &shared) == one) << "a given pool of 3 threads";
@@ -371,13 +370,11 @@ TEST(Engine, SaveLoadResumesBitForBit) {
   sc.setup(a);
   std::vector<float> tg;
   for (int t = 0; t < 20; ++t) sc.targets(t, tg), a.step(tg.data());
-  std::string blob;
-  a.save(blob);
+  const std::string blob = a.save_state();
   sim::Engine b(m, config(), n, 0.1);
   for (int e = 0; e < n; ++e) b.set_field(e, fields().pick(e));
-  std::size_t at = 0;
-  b.load(blob, at);
-  EXPECT_EQ(at, blob.size());
+  b.load_state(blob);
+  EXPECT_EQ(b.save_state(), blob);
   for (int e = 0; e < n; ++e) EXPECT_EQ(b.params(e).kp, sc.params[e].kp);
   for (int t = 20; t < 30; ++t) sc.targets(t, tg), a.step(tg.data()), b.step(tg.data());
   for (int e = 0; e < n; ++e) {
@@ -424,21 +421,17 @@ TEST(Engine, BadInputIsAClearError) {
   sim::Params<float> p;
   p.mu = -1.0f;
   expect_error<std::invalid_argument>([&] { eng.set_params(1, p); }, {"env 1", "mu"});
-  // a truncated blob and a NaN inside a blob
-  std::string blob;
-  eng.save(blob);
-  std::size_t at = 0;
-  expect_error<std::runtime_error>([&] { eng.load(blob.substr(0, blob.size() - 3), at); }, {"truncated", "env 2"});
-  EXPECT_EQ(at, 0u);
-  std::string bad = blob;
-  const float nan = std::nanf("");
-  const std::size_t header = sizeof("herd.engine.v1") + 5 * sizeof(std::int32_t);
-  const std::size_t per = (blob.size() - header) / 3;
-  std::memcpy(&bad[header + per + 5 * sizeof(float)], &nan, sizeof(float));  // env 1, q[5]
-  expect_error<std::runtime_error>([&] { eng.load(bad, at); }, {"env 1", "q[5]"});
-  expect_error<std::runtime_error>([&] { eng.load(std::string("not a blob at all, no"), at); }, {"not an engine blob"});
+  // a truncated blob, a NaN inside a blob, a foreign blob, the old layout: the engine stays unchanged
+  const std::string blob = eng.save_state();
+  expect_error<std::runtime_error>([&] { eng.load_state(blob.substr(0, blob.size() - 3)); }, {"truncated", "env 2"});
+  const std::string bad = test_support::poke(blob, "env 1", 5 * sizeof(float), std::nanf(""));  // q[5]
+  expect_error<std::runtime_error>([&] { eng.load_state(bad); }, {"engine state: section 'env 1'", "q[5]"});
+  expect_error<std::runtime_error>([&] { eng.load_state("not a blob at all, no"); }, {"not an engine blob"});
+  expect_error<std::runtime_error>([&] { eng.load_state(std::string("herd.engine.v1") + '\0' + "old bytes"); },
+                                   {"version 1 is not supported", "herd.engine.v1 layout"});
+  EXPECT_EQ(eng.save_state(), blob);
   sim::Engine other(m, config(), 4, 0.1);
-  expect_error<std::runtime_error>([&] { other.load(blob, at); }, {"3 envs", "this engine 4"});
+  expect_error<std::runtime_error>([&] { other.load_state(blob); }, {"3 envs", "this engine 4"});
   // config and construction
   sim::EngineConfig c = config();
   c.decimation = 0;
