@@ -2,6 +2,8 @@
 // rough ([512, 256, 128], obs 323) and flat ([128, 128, 128], obs 48) networks, 12 actions, 1 and 2 threads.
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "rl/ppo/ppo.h"
@@ -23,17 +25,31 @@ void fill(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vecto
   ppo.compute_returns(obs.data());
 }
 
-void BM_PpoUpdate(benchmark::State& state) {
-  const bool rough = state.range(0) == 1;
-  const int threads = int(state.range(1));
-  const int num_envs = 4096, num_obs = rough ? 323 : 48, num_actions = 12;
+constexpr int kNumEnvs = 4096;
+
+bool rough(const benchmark::State& state) { return state.range(0) == 1; }
+int num_obs(const benchmark::State& state) { return rough(state) ? 323 : 48; }
+
+// the PPO of a benchmark's arguments (rough or flat network, thread count), initialized from rng
+std::unique_ptr<rl::Ppo<float>> make_ppo(const benchmark::State& state, rl::Rng& rng) {
   rl::PpoConfig cfg;
-  cfg.actor_hidden = cfg.critic_hidden = rough ? std::vector<int>{512, 256, 128} : std::vector<int>{128, 128, 128};
-  cfg.num_threads = threads;
-  rl::Ppo<float> ppo(cfg, num_envs, num_obs, 0, num_actions);
+  cfg.actor_hidden = cfg.critic_hidden = rough(state) ? std::vector<int>{512, 256, 128} : std::vector<int>{128, 128, 128};
+  cfg.num_threads = int(state.range(1));
+  auto ppo = std::make_unique<rl::Ppo<float>>(cfg, kNumEnvs, num_obs(state), 0, 12);
+  ppo->init(rng);
+  return ppo;
+}
+
+void set_label(benchmark::State& state, const rl::Ppo<float>& ppo) {
+  state.SetLabel(std::string(rough(state) ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
+}
+
+void BM_PpoUpdate(benchmark::State& state) {
   rl::Rng rng(1);
-  ppo.init(rng);
-  std::vector<float> obs(size_t(num_obs) * num_envs), rew(num_envs);
+  const auto p = make_ppo(state, rng);
+  rl::Ppo<float>& ppo = *p;
+  const int num_envs = kNumEnvs;
+  std::vector<float> obs(size_t(num_obs(state)) * num_envs), rew(num_envs);
   std::vector<uint8_t> done(num_envs);
   for (auto _ : state) {
     state.PauseTiming();
@@ -42,28 +58,22 @@ void BM_PpoUpdate(benchmark::State& state) {
     const rl::PpoStats st = ppo.update(rng);
     benchmark::DoNotOptimize(st.value_loss);
   }
-  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
+  set_label(state, ppo);
 }
 
 void BM_PpoAct(benchmark::State& state) {
   // one act() on 4096 envs (policy + value forward, sampling), storage recycled
-  const bool rough = state.range(0) == 1;
-  const int threads = int(state.range(1));
-  const int num_envs = 4096, num_obs = rough ? 323 : 48, num_actions = 12;
-  rl::PpoConfig cfg;
-  cfg.actor_hidden = cfg.critic_hidden = rough ? std::vector<int>{512, 256, 128} : std::vector<int>{128, 128, 128};
-  cfg.num_threads = threads;
-  rl::Ppo<float> ppo(cfg, num_envs, num_obs, 0, num_actions);
   rl::Rng rng(1);
-  ppo.init(rng);
-  std::vector<float> obs(size_t(num_obs) * num_envs, 0.1f);
+  const auto p = make_ppo(state, rng);
+  rl::Ppo<float>& ppo = *p;
+  std::vector<float> obs(size_t(num_obs(state)) * kNumEnvs, 0.1f);
   for (auto _ : state) {
     if (ppo.storage().full()) ppo.storage().clear();
     const float* a = ppo.act(obs.data(), nullptr, rng);
     benchmark::DoNotOptimize(a);
     ppo.storage().add_step();
   }
-  state.SetLabel(std::string(rough ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
+  set_label(state, ppo);
 }
 
 }  // namespace
