@@ -7,7 +7,7 @@ target_link_libraries(herd_rl PUBLIC herd_base herd_eigen)
 # threads: PPO cuts the MLP products into parts on the caller's base::ThreadPool, each part running Eigen's
 # sequential GEMM. Not OpenMP: -fopenmp in only some translation units would give two different
 # bodies of the same Eigen GEMM templates (an ODR violation across the statically linked modules),
-# and libgomp's spinning waits took the cores from other work (measured: README, rl/ppo threads).
+# and libgomp's spinning waits take the cores from other work.
 
 # the locomotion task (rl/*.cpp) needs the simulator modules; rl/ppo/ does not
 foreach(lib herd_sim herd_robot herd_terrain)

@@ -25,6 +25,7 @@ env:
   kd: 5.0  # docs/recipe.md#stiff-gains
   penalty_scale_start: 0.005  # docs/recipe.md#cost-curriculum
   penalty_scale_rate: 0.99  # docs/recipe.md#cost-curriculum
+  curriculum_signal: tracking  # docs/recipe.md#curriculum-signal
   rewards:
     flat_orientation_l2: 5.0  # docs/recipe.md#flat-orientation
     feet_air_time: 4.0  # docs/recipe.md#air-time-weight
@@ -38,6 +39,7 @@ tasks:
 
 curriculum:
   method: lp
+  beta: 0.5  # docs/recipe.md#curriculum-signal
 
 ppo:
   actor_hidden: [128, 128, 128]
