@@ -63,7 +63,8 @@ void validate(const PpoConfig& c) {
   non_negative("symmetry.mirror_loss_coeff", c.symmetry.mirror_loss_coeff);
   if (c.symmetry.use_mirror_loss && !c.symmetry.use_data_augmentation)
     fail("symmetry.use_mirror_loss", 1, "needs symmetry.use_data_augmentation (the mirror loss reads the mirrored half)");
-  if (c.num_threads < 0) fail("num_threads", c.num_threads, "must be >= 0 (0 = one part per thread of the pool)");
+  if (c.num_chunks < 1) fail("num_chunks", c.num_chunks, "must be >= 1");
+  if (c.num_threads < 0) fail("num_threads", c.num_threads, "must be >= 0 (0 = every thread of the pool)");
 }
 
 }  // namespace rl

@@ -58,8 +58,11 @@ struct PpoConfig {
     double mirror_loss_coeff = 0.0;
   } symmetry;
 
-  // the parts PPO's work (MLP products, losses, minibatch copies) is cut into on the caller's pool;
-  // results depend on it; 0: one part per pool thread.
+  // the chunks every minibatch, rollout step and inference batch is cut into; each chunk's products and
+  // sums are its own and the chunks' sums are added in chunk order, so the results depend on num_chunks
+  // alone, never on num_threads
+  int num_chunks = 8;
+  // the threads of the caller's pool that run the chunks: 1 the caller alone, 0 every pool thread.
   // 1: faster in wall-clock time on this (shared, oversubscribed) machine; see herd_bench_ppo
   int num_threads = 1;
 };

@@ -51,8 +51,8 @@ template <class S>
 class Ppo {
  public:
   // num_critic_obs = 0: the critic sees the actor's observations. The work of act, update and
-  // act_inference is cut into cfg.num_threads parts (0: one per thread of pool) on pool, which must
-  // outlive the Ppo; results depend on the part count, not on the pool's size
+  // act_inference is cut into cfg.num_chunks chunks run by cfg.num_threads threads of pool (0: all),
+  // which must outlive the Ppo; results depend on the chunk count, not on the threads
   Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions, base::ThreadPool& pool);
   // as above on a pool of its own with max(1, cfg.num_threads) threads (tests, small tools)
   Ppo(const PpoConfig& cfg, int num_envs, int num_obs, int num_critic_obs, int num_actions);
@@ -139,7 +139,7 @@ class Ppo {
   MatX<S> d_mu_;            // num_actions x minibatch
   VecX<S> d_value_;         // minibatch
   VecX<double> d_sigma_;    // num_actions
-  MatX<double> part_sums_;  // (3 + num_actions) x parts: each part's loss sums
+  MatX<double> part_sums_;  // (3 + num_actions) x chunks: each chunk's loss sums
 };
 
 extern template class Ppo<float>;

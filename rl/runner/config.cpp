@@ -160,6 +160,7 @@ void visit(V& v, rl::PpoConfig& c) {
     v.field("use_mirror_loss", c.symmetry.use_mirror_loss);
     v.field("mirror_loss_coeff", c.symmetry.mirror_loss_coeff);
   });
+  v.field("num_chunks", c.num_chunks);
   v.field("num_threads", c.num_threads);
 }
 

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "tests/support/herd_run.h"
@@ -38,6 +40,41 @@ TEST(CmdTrain, FlatTaskEndToEnd) {
   const Result e = run("eval --logs " + logs + " --episodes 1");
   EXPECT_EQ(e.status, 0) << e.out;
   EXPECT_NE(e.out.find("vx[3.5,4.0]"), std::string::npos) << e.out;
+}
+
+// the run folder under logs/flat/ whose name holds run_name ("" when none)
+fs::path run_folder(const std::string& logs, const std::string& run_name) {
+  for (const auto& d : fs::directory_iterator(fs::path(logs) / "flat"))
+    if (d.path().filename().string().find(run_name) != std::string::npos) return d.path();
+  return {};
+}
+
+// the bytes of that run folder's model_<it>.ckpt
+std::string checkpoint_bytes(const std::string& logs, const std::string& run_name, int it) {
+  std::ifstream f(run_folder(logs, run_name) / ("model_" + std::to_string(it) + ".ckpt"), std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// herd train --resume with the recipe's settings: 2 iterations, then a resumed 1, write the third
+// iteration's checkpoint of an uninterrupted 3-iteration run byte for byte
+TEST(CmdTrain, ResumeContinuesExactly) {
+  const std::string logs = testing::TempDir() + "/herd_cmd_train_resume";
+  fs::remove_all(logs);
+  const std::string common = "train --task flat --num_envs 16 --logs " + logs + " save_interval=1 ";
+  Result r = run(common + "--max_iterations 3 --run_name straight");
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run(common + "--max_iterations 2 --run_name first");
+  ASSERT_EQ(r.status, 0) << r.out;
+  r = run(common + "--max_iterations 1 --run_name second --resume --load_run " +
+          run_folder(logs, "first").filename().string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("Learning iteration 3/3"), std::string::npos) << r.out;
+  const std::string straight = checkpoint_bytes(logs, "straight", 3), resumed = checkpoint_bytes(logs, "second", 3);
+  ASSERT_FALSE(straight.empty());
+  EXPECT_TRUE(straight == resumed) << "the resumed run's model_3.ckpt differs";
+  EXPECT_FALSE(straight == checkpoint_bytes(logs, "straight", 2));
 }
 
 TEST(CmdTrain, ErrorsNameTheKey) {

@@ -41,7 +41,7 @@ std::unique_ptr<rl::Ppo<float>> make_ppo(const benchmark::State& state, rl::Rng&
 }
 
 void set_label(benchmark::State& state, const rl::Ppo<float>& ppo) {
-  state.SetLabel(std::string(rough(state) ? "rough" : "flat") + ", " + std::to_string(ppo.parts().count) + " thread(s)");
+  state.SetLabel(std::string(rough(state) ? "rough" : "flat") + ", " + std::to_string(ppo.parts().used_threads()) + " thread(s)");
 }
 
 void BM_PpoUpdate(benchmark::State& state) {

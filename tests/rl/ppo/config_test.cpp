@@ -53,6 +53,7 @@ TEST(PpoConfig, RejectsBadValuesByName) {
   expect_rejected([](rl::PpoConfig& c) { c.adam_beta2 = 1.0; }, "adam_beta2");
   expect_rejected([](rl::PpoConfig& c) { c.lr_factor = 1.0; }, "lr_factor");
   expect_rejected([](rl::PpoConfig& c) { c.num_threads = -1; }, "num_threads");
+  expect_rejected([](rl::PpoConfig& c) { c.num_chunks = 0; }, "num_chunks");
 }
 
 }  // namespace

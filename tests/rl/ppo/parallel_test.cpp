@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <thread>
 #include <vector>
 
 #include "rl/ppo/mlp.h"
@@ -15,23 +17,38 @@ TEST(Parts, EveryPartRunsOncePerJob) {
   for (int threads : {1, 2, 3}) {
     base::ThreadPool pool(threads);
     for (int n : {1, 2, 3, 5}) {
-      for (base::ThreadPool* p : {&pool, static_cast<base::ThreadPool*>(nullptr)}) {
-        const rl::Parts parts{p, n};
-        for (int job = 0; job < 200; ++job) {
-          std::vector<int> hits(size_t(n), 0);
-          std::atomic<int> total{0};
-          auto f = [&](int part, int count) {
-            EXPECT_EQ(count, n);
-            ++hits[size_t(part)];
-            total += part + 1;
-          };
-          parts.run(f);
-          for (int h : hits) ASSERT_EQ(h, 1);
-          ASSERT_EQ(total, n * (n + 1) / 2);
+      for (int used : {0, 1, 2}) {
+        for (base::ThreadPool* p : {&pool, static_cast<base::ThreadPool*>(nullptr)}) {
+          const rl::Parts parts{p, n, used};
+          const int expect = p == nullptr || used == 1 ? 1 : std::min({used == 0 ? threads : used, threads, n});
+          EXPECT_EQ(parts.used_threads(), expect);
+          for (int job = 0; job < 200; ++job) {
+            std::vector<int> hits(size_t(n), 0);
+            std::atomic<int> total{0};
+            auto f = [&](int part, int count) {
+              EXPECT_EQ(count, n);
+              ++hits[size_t(part)];
+              total += part + 1;
+            };
+            parts.run(f);
+            for (int h : hits) ASSERT_EQ(h, 1);
+            ASSERT_EQ(total, n * (n + 1) / 2);
+          }
         }
       }
     }
   }
+}
+
+// with 2 threads of a 3-thread pool, the chunks run on exactly 2 distinct threads
+TEST(Parts, UsesAtMostItsThreads) {
+  base::ThreadPool pool(3);
+  const rl::Parts parts{&pool, 6, 2};
+  std::vector<std::thread::id> ids(6);
+  auto f = [&](int part, int) { ids[size_t(part)] = std::this_thread::get_id(); };
+  parts.run(f);
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::unique(ids.begin(), ids.end()) - ids.begin(), 2);
 }
 
 TEST(Parts, SplitRangeCoversEverything) {
@@ -84,13 +101,14 @@ TEST(Parts, TwoPartMlpMatchesOnePart) {
 
 TEST(Parts, ResultsDependOnThePartCountNotOnThePool) {
   base::ThreadPool p1(1), p2(2), p3(3);
-  for (int count : {1, 2, 3}) {
+  for (int count : {1, 2, 3, 8}) {
     const MlpRun serial = run_mlp({nullptr, count});
-    for (base::ThreadPool* pool : {&p1, &p2, &p3}) {
-      const MlpRun r = run_mlp({pool, count});
-      EXPECT_EQ(r.y, serial.y) << count << " parts, " << pool->size() << " threads";
-      EXPECT_EQ(r.grads, serial.grads) << count << " parts, " << pool->size() << " threads";
-    }
+    for (base::ThreadPool* pool : {&p1, &p2, &p3})
+      for (int threads : {0, 1, 2}) {
+        const MlpRun r = run_mlp({pool, count, threads});
+        EXPECT_EQ(r.y, serial.y) << count << " parts, " << pool->size() << " threads";
+        EXPECT_EQ(r.grads, serial.grads) << count << " parts, " << pool->size() << " threads";
+      }
   }
 }
 

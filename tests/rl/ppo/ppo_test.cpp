@@ -227,15 +227,17 @@ TEST(Ppo, SameSeedsSameParameters) {
   EXPECT_EQ(run(), run());
 }
 
-// the part count (ppo.num_threads) decides the results, not the pool: 2 parts on a pool of its own,
-// on a shared pool of 1 or 3 threads give the same bits; 1 part differs (the comparison can fail)
-TEST(Ppo, PartCountNotPoolDecidesTheResults) {
-  auto run = [](int parts, base::ThreadPool* pool) {
+// the chunk count (ppo.num_chunks) decides the results, not the threads: 3 chunks on 1 or 2 threads of
+// a pool of its own, on a shared pool of 1 or 3 threads, all threads or one, give the same bits;
+// 2 chunks differ (the comparison can fail)
+TEST(Ppo, ChunkCountNotThreadsDecidesTheResults) {
+  auto run = [](int chunks, int threads, base::ThreadPool* pool) {
     rl::PpoConfig c = small_config();
-    c.num_threads = parts;
+    c.num_chunks = chunks;
+    c.num_threads = threads;
     auto ppo = pool ? std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct, *pool)
                     : std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct);
-    EXPECT_EQ(ppo->parts().count, parts);
+    EXPECT_EQ(ppo->parts().count, chunks);
     rl::Rng rng(5);
     ppo->init(rng);
     PointMass env(32, 6);
@@ -244,10 +246,12 @@ TEST(Ppo, PartCountNotPoolDecidesTheResults) {
     return std::vector<float>(p.data(), p.data() + p.size());
   };
   base::ThreadPool one(1), three(3);
-  const std::vector<float> own = run(2, nullptr);
-  EXPECT_EQ(run(2, &one), own);
-  EXPECT_EQ(run(2, &three), own);
-  EXPECT_NE(run(1, &three), own);
+  const std::vector<float> serial = run(3, 1, nullptr);
+  EXPECT_EQ(run(3, 2, nullptr), serial);
+  EXPECT_EQ(run(3, 1, &one), serial);
+  EXPECT_EQ(run(3, 0, &three), serial);
+  EXPECT_EQ(run(3, 2, &three), serial);
+  EXPECT_NE(run(2, 0, &three), serial);
 }
 
 TEST(Ppo, NoHeapAllocationInTheHotLoop) {

@@ -17,6 +17,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// the bytes of a file
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// the recipe's flat task (empirical normalization, [128, 128, 128], 24 steps, 4 minibatches, 5 epochs)
+// on few envs, a pool of 2 threads
+rl::TrainConfig recipe(const std::vector<std::string>& extra) {
+  std::vector<std::string> o = {"num_envs=16", "num_threads=2"};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return rl::load_train_config(rl::task_config_path("flat"), o);
+}
+
 // few envs, few steps, small networks
 rl::TrainConfig tiny() {
   return rl::parse_train_config("", "tiny",
@@ -52,6 +68,61 @@ TEST(TrainLoop, ResumeEqualsAnUninterruptedRun) {
   rl::Trainer c(other);
   for (int i = 0; i < 5; ++i) c.iterate();
   EXPECT_NE(c.ppo().policy().params()[0], pa[0]);
+}
+
+// the recipe's settings: 3 iterations with 1 and 2 PPO threads (and a pool of 1) write the same
+// checkpoint bytes and log the same losses and means
+TEST(TrainLoop, PpoThreadCountDoesNotChangeTraining) {
+  auto run = [](const std::vector<std::string>& extra, std::vector<rl::IterationStats>& stats) {
+    const rl::TrainConfig cfg = recipe(extra);
+    EXPECT_TRUE(cfg.ppo.empirical_normalization);
+    rl::Trainer t(cfg);
+    stats.clear();
+    for (int i = 0; i < 3; ++i) stats.push_back(t.iterate());
+    const std::string ckpt = testing::TempDir() + "/herd_threads.ckpt";
+    t.save(ckpt);
+    return file_bytes(ckpt);
+  };
+  std::vector<rl::IterationStats> s1, s2, s_pool1, s_chunks;
+  const std::string one = run({"ppo.num_threads=1"}, s1);
+  const std::string two = run({"ppo.num_threads=2"}, s2);
+  const std::string pool1 = run({"num_threads=1", "ppo.num_threads=2"}, s_pool1);
+  ASSERT_FALSE(one.empty());
+  EXPECT_TRUE(one == two) << "checkpoints of 1 and 2 PPO threads differ";
+  EXPECT_TRUE(one == pool1) << "checkpoints of pools of 2 and 1 threads differ";
+  for (int i = 0; i < 3; ++i)
+    for (const auto* s : {&s2, &s_pool1}) {
+      EXPECT_EQ((*s)[i].ppo.value_loss, s1[i].ppo.value_loss) << i;
+      EXPECT_EQ((*s)[i].ppo.surrogate_loss, s1[i].ppo.surrogate_loss) << i;
+      EXPECT_EQ((*s)[i].ppo.kl, s1[i].ppo.kl) << i;
+      EXPECT_EQ((*s)[i].ppo.learning_rate, s1[i].ppo.learning_rate) << i;
+      EXPECT_EQ((*s)[i].ppo.grad_norm, s1[i].ppo.grad_norm) << i;
+      EXPECT_EQ((*s)[i].mean_reward, s1[i].mean_reward) << i;
+      EXPECT_EQ((*s)[i].episode_terms, s1[i].episode_terms) << i;
+    }
+  // the comparison can fail: another chunk count sums in another order
+  const std::string chunks = run({"ppo.num_chunks=4", "ppo.num_threads=2"}, s_chunks);
+  EXPECT_FALSE(chunks == one);
+}
+
+// the recipe's settings: a run resumed at iteration 2 writes, at 4, the checkpoint of the
+// uninterrupted run, byte for byte
+TEST(TrainLoop, RecipeResumeEqualsAnUninterruptedRun) {
+  const std::string k = testing::TempDir() + "/herd_recipe_2.ckpt", a4 = testing::TempDir() + "/herd_recipe_a4.ckpt",
+                    b4 = testing::TempDir() + "/herd_recipe_b4.ckpt";
+  const rl::TrainConfig cfg = recipe({"ppo.num_threads=2"});
+  rl::Trainer a(cfg);
+  for (int i = 0; i < 2; ++i) a.iterate();
+  a.save(k);
+  for (int i = 0; i < 2; ++i) a.iterate();
+  a.save(a4);
+  rl::Trainer b(cfg);
+  b.load(k);
+  for (int i = 0; i < 2; ++i) b.iterate();
+  b.save(b4);
+  EXPECT_EQ(b.iteration(), 4);
+  EXPECT_TRUE(file_bytes(a4) == file_bytes(b4)) << "the resumed run's checkpoint differs";
+  EXPECT_FALSE(file_bytes(k) == file_bytes(a4));
 }
 
 // the cost terms' curriculum factor follows the PPO iteration counter, so a resumed run sets it too
