@@ -4,8 +4,13 @@ add_library(herd_rl STATIC ${HERD_RL_SOURCES})
 target_include_directories(herd_rl PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(herd_rl PUBLIC herd_base herd_eigen)
 
-# threads: PPO cuts the MLP products into parts on the caller's base::ThreadPool, each part running Eigen's
-# sequential GEMM. Not OpenMP: -fopenmp in only some translation units would give two different
+# ppo.backend onednn: Debian's oneDNN 2.6 (OpenMP runtime); libgomp for omp_set_num_threads, each chunk's
+# call single-threaded on Herd's pool (rl/ppo/onednn.h)
+find_library(HERD_DNNL_LIB dnnl REQUIRED)
+target_link_libraries(herd_rl PUBLIC ${HERD_DNNL_LIB} gomp)
+
+# threads: PPO cuts the MLP products into chunks on the caller's base::ThreadPool, each chunk running a
+# sequential product. Not OpenMP: -fopenmp in only some translation units would give two different
 # bodies of the same Eigen GEMM templates (an ODR violation across the statically linked modules),
 # and libgomp's spinning waits took the cores from other work (measured: README, rl/ppo threads).
 

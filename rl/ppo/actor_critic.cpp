@@ -52,13 +52,14 @@ S gaussian_kl(const S* mu_old, const S* sigma_old, const S* mu_new, const S* sig
 
 template <class S>
 ActorCritic<S>::ActorCritic(int num_obs, int num_critic_obs, int num_actions, const std::vector<int>& actor_hidden,
-                            const std::vector<int>& critic_hidden, double init_noise_std, int max_batch)
+                            const std::vector<int>& critic_hidden, double init_noise_std, int max_batch,
+                            Backend backend)
     : params_(VecX<S>::Zero(Mlp<S>::param_count(layer_sizes(num_obs, actor_hidden, num_actions)) +
                             Mlp<S>::param_count(layer_sizes(num_critic_obs, critic_hidden, 1)) + num_actions)),
       grads_(VecX<S>::Zero(params_.size())),
-      actor_(layer_sizes(num_obs, actor_hidden, num_actions), params_.data(), grads_.data(), max_batch),
+      actor_(layer_sizes(num_obs, actor_hidden, num_actions), params_.data(), grads_.data(), max_batch, backend),
       critic_(layer_sizes(num_critic_obs, critic_hidden, 1), params_.data() + actor_.num_params(),
-              grads_.data() + actor_.num_params(), max_batch) {
+              grads_.data() + actor_.num_params(), max_batch, backend) {
   for (int i = 0; i < num_actions; ++i) std()[i] = S(init_noise_std);
 }
 

@@ -27,7 +27,8 @@ class ActorCritic {
   // actor: num_obs -> actor_hidden -> num_actions; critic: num_critic_obs -> critic_hidden -> 1;
   // max_batch: the largest batch of any call (max of the env count and the minibatch size)
   ActorCritic(int num_obs, int num_critic_obs, int num_actions, const std::vector<int>& actor_hidden,
-              const std::vector<int>& critic_hidden, double init_noise_std, int max_batch);
+              const std::vector<int>& critic_hidden, double init_noise_std, int max_batch,
+              Backend backend = Backend::Eigen);
   ActorCritic(const ActorCritic&) = delete;  // the MLPs point into params_
   ActorCritic& operator=(const ActorCritic&) = delete;
 

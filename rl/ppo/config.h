@@ -7,6 +7,9 @@ namespace rl {
 
 enum class LrSchedule { Fixed, Adaptive };
 
+// the library behind the MLPs' products: Eigen (the reference) or oneDNN's matmul (float only)
+enum class Backend { Eigen, Onednn };
+
 struct PpoConfig {
   // networks: hidden layer widths, ELU between layers; [512, 256, 128] rough, [128, 128, 128] flat
   std::vector<int> actor_hidden{512, 256, 128};
@@ -62,6 +65,7 @@ struct PpoConfig {
   // sums are its own and the chunks' sums are added in chunk order, so the results depend on num_chunks
   // alone, never on num_threads
   int num_chunks = 8;
+  Backend backend = Backend::Eigen;
   // the threads of the caller's pool that run the chunks: 1 the caller alone, 0 every pool thread.
   // 1: faster in wall-clock time on this (shared, oversubscribed) machine; see herd_bench_ppo
   int num_threads = 1;

@@ -2,6 +2,7 @@
 #include "rl/ppo/mlp.h"
 
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <stdexcept>
 #include <string>
@@ -16,8 +17,10 @@ Eigen::Index Mlp<S>::param_count(const std::vector<int>& sizes) {
 }
 
 template <class S>
-Mlp<S>::Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch)
-    : sizes_(std::move(sizes)), params_(params), grads_(grads), max_batch_(max_batch) {
+Mlp<S>::Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch, Backend backend)
+    : sizes_(std::move(sizes)), params_(params), grads_(grads), max_batch_(max_batch), backend_(backend) {
+  if (backend_ == Backend::Onednn && !std::is_same_v<S, float>)
+    throw std::invalid_argument("rl::Mlp: the onednn backend computes in float only");
   if (sizes_.size() < 2) throw std::invalid_argument("rl::Mlp: needs at least an input and an output size");
   for (int s : sizes_)
     if (s < 1) throw std::invalid_argument("rl::Mlp: layer size " + std::to_string(s) + " must be >= 1");
@@ -34,6 +37,7 @@ Mlp<S>::Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch)
   widest_ = widest;
   delta_a_ = VecX<S>::Zero(Eigen::Index(widest) * max_batch_);
   delta_b_ = VecX<S>::Zero(Eigen::Index(widest) * max_batch_);
+  if (backend_ == Backend::Onednn) onednn_ = std::make_unique<OnednnMlp>(sizes_, 1);
 }
 
 template <class S>
@@ -51,12 +55,14 @@ void Mlp<S>::set_parts(const Parts& parts) {
   if (parts.count < 1) throw std::invalid_argument("rl::Mlp: " + std::to_string(parts.count) + " parts, must be >= 1");
   parts_ = parts;
   part_grads_ = MatX<S>::Zero(num_params_, parts.count - 1);
+  if (backend_ == Backend::Onednn) onednn_ = std::make_unique<OnednnMlp>(sizes_, parts.count);
 }
 
 template <class S>
 const S* Mlp<S>::forward(const S* in, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::forward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
+  if (onednn_) onednn_->prepare(b, parts_.count);
   // each part takes a range of samples (columns) through every layer: columns are independent
   auto job = [&](int part, int parts) {
     int c0, c1;
@@ -69,12 +75,16 @@ const S* Mlp<S>::forward(const S* in, int b) {
       Eigen::Map<const VecX<S>> bias(params_ + b_off_[l], n_out);
       CMapMat<S> X(x + Eigen::Index(c0) * n_in, n_in, c1 - c0);
       Eigen::Map<MatX<S>> Y(act_[l].data() + Eigen::Index(c0) * n_out, n_out, c1 - c0);
+      // y = elu(W x + b) in one oneDNN call (no elu on the last layer)
+      if constexpr (std::is_same_v<S, float>)
+        if (onednn_) onednn_->forward(l, part, c1 - c0, X.data(), W.data(), bias.data(), Y.data());
+      x = act_[l].data();
+      if (onednn_) continue;
       // z = b + W x (the bias fill replaces the zeroing pass Eigen's "=" product would make)
       Y.colwise() = bias;
       Y.noalias() += W * X;
       // elu(z) = z (z > 0), exp(z) - 1 (z <= 0) = max(z, 0) + exp(min(z, 0)) - 1 (vectorizes; select does not)
       if (l + 1 < num_layers()) Y.array() = Y.array().max(S(0)) + (Y.array().min(S(0)).exp() - S(1));
-      x = act_[l].data();
     }
   };
   parts_.run(job);
@@ -85,6 +95,7 @@ template <class S>
 void Mlp<S>::backward(const S* in, const S* d_out, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::backward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");
+  if (onednn_) onednn_->prepare(b, parts_.count);
   // part p > 0 sums its samples' gradient into a column of part_grads_; each part takes a range of
   // samples through every layer, from the output back; its deltas live in its own slice [c0, c1) x
   // widest of the ping-pong buffers, so no layer waits for another part
@@ -104,14 +115,18 @@ void Mlp<S>::backward(const S* in, const S* d_out, int b) {
       CMapMat<S> dZ(dz, n_out, n);
       CMapMat<S> X((l == 0 ? in : act_[l - 1].data()) + Eigen::Index(c0) * n_in, n_in, n);
       // dL/dW = dz x^T, dL/db = sum over the samples of dz
-      Eigen::Map<MatX<S>>(g + w_off_[l], n_out, n_in).noalias() += dZ * X.transpose();
+      if constexpr (std::is_same_v<S, float>)
+        if (onednn_) onednn_->weight_grad(l, part, n, X.data(), dz, g + w_off_[l]);
+      if (!onednn_) Eigen::Map<MatX<S>>(g + w_off_[l], n_out, n_in).noalias() += dZ * X.transpose();
       Eigen::Map<VecX<S>>(g + b_off_[l], n_out).noalias() += dZ.rowwise().sum();
       if (l == 0) break;
       // dL/dx = W^T dz, then through the ELU of layer l - 1: elu'(z) = 1 (z > 0), exp(z) = y + 1 (z <= 0),
       // i.e. min(y, 0) + 1
       CMapMat<S> W(params_ + w_off_[l], n_out, n_in);
       Eigen::Map<MatX<S>> dA(spare, n_in, n);
-      dA.noalias() = W.transpose() * dZ;
+      if constexpr (std::is_same_v<S, float>)
+        if (onednn_) onednn_->input_grad(l, part, n, dz, W.data(), spare);
+      if (!onednn_) dA.noalias() = W.transpose() * dZ;
       dA.array() *= X.array().min(S(0)) + S(1);
       dz = spare;
       std::swap(spare, other);

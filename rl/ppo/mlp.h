@@ -1,8 +1,12 @@
-// A multi-layer perceptron (Linear + ELU) with batched forward and hand-written backward on Eigen.
+// A multi-layer perceptron (Linear + ELU) with batched forward and hand-written backward, its products
+// on Eigen or oneDNN.
 #pragma once
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
+#include "rl/ppo/config.h"
+#include "rl/ppo/onednn.h"
 #include "rl/ppo/parallel.h"
 #include "rl/ppo/rng.h"
 
@@ -23,8 +27,9 @@ class Mlp {
   static Eigen::Index param_count(const std::vector<int>& sizes);
 
   // params and grads: param_count(sizes) values each, owned by the caller and outliving the Mlp;
-  // max_batch: the largest b of forward/backward (activations are preallocated for it)
-  Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch);
+  // max_batch: the largest b of forward/backward (activations are preallocated for it); backend: the
+  // library of the products (Backend::Onednn for float only, std::invalid_argument otherwise)
+  Mlp(std::vector<int> sizes, S* params, S* grads, int max_batch, Backend backend = Backend::Eigen);
 
   // PyTorch nn.Linear default: W, b ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in))
   // (kaiming_uniform with a = sqrt(5) for W; the same bound for b)
@@ -37,14 +42,17 @@ class Mlp {
   // grads += dL/dparams given d_out = dL/dy (out_dim x b) and the input of the last forward (same b)
   void backward(const S* in, const S* d_out, int b);
 
-  // the parts forward and backward cut the batch's columns into (each part running Eigen's sequential
-  // GEMM through every layer); one part on the caller until set
+  // the chunks forward and backward cut the batch's columns into (each chunk running a sequential
+  // product through every layer); one chunk on the caller until set
   void set_parts(const Parts& parts);
   const Parts& parts() const { return parts_; }
 
   int in_dim() const { return sizes_.front(); }
   int out_dim() const { return sizes_.back(); }
   int max_batch() const { return max_batch_; }
+  Backend backend() const { return backend_; }
+  // oneDNN's products (nullptr on the Eigen backend)
+  OnednnMlp* onednn() { return onednn_.get(); }
   int num_layers() const { return int(sizes_.size()) - 1; }
   const std::vector<int>& sizes() const { return sizes_; }
   Eigen::Index num_params() const { return num_params_; }
@@ -64,6 +72,8 @@ class Mlp {
   VecX<S> delta_a_, delta_b_;  // dL/d(pre-activation), ping-pong (widest x max_batch storage)
   Parts parts_;
   MatX<S> part_grads_;         // column p - 1: part p's gradient sum (backward), sized by set_parts
+  Backend backend_;
+  std::unique_ptr<OnednnMlp> onednn_;  // Backend::Onednn: its primitives for the chunk count of parts_
 };
 
 extern template class Mlp<float>;

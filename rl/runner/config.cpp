@@ -161,6 +161,7 @@ void visit(V& v, rl::PpoConfig& c) {
     v.field("mirror_loss_coeff", c.symmetry.mirror_loss_coeff);
   });
   v.field("num_chunks", c.num_chunks);
+  v.field("backend", c.backend);
   v.field("num_threads", c.num_threads);
 }
 
@@ -286,6 +287,13 @@ class Reader {
     else if (s == "fixed") out = rl::LrSchedule::Fixed;
     else bad(n, key, "adaptive or fixed");
   }
+  void convert(const YAML::Node& n, const std::string& key, rl::Backend& out) {
+    std::string s;
+    as_scalar(n, key, s, "eigen or onednn");
+    if (s == "eigen") out = rl::Backend::Eigen;
+    else if (s == "onednn") out = rl::Backend::Onednn;
+    else bad(n, key, "eigen or onednn");
+  }
   void convert(const YAML::Node& n, const std::string& key, curriculum::EstimatorKind& out) {
     std::string s;
     as_scalar(n, key, s, "mean, ema or window");
@@ -344,6 +352,7 @@ class Writer {
   void put(curriculum::EstimatorKind x) { e_ << curriculum::estimator_name(x); }
   void put(curriculum::UnsampledPolicy x) { e_ << curriculum::unsampled_name(x); }
   void put(rl::LrSchedule x) { e_ << (x == rl::LrSchedule::Adaptive ? "adaptive" : "fixed"); }
+  void put(rl::Backend x) { e_ << (x == rl::Backend::Onednn ? "onednn" : "eigen"); }
   template <class T>
   void put(const std::vector<T>& v) {
     e_ << YAML::Flow << YAML::BeginSeq;

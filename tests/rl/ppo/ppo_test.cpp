@@ -148,7 +148,10 @@ TEST(Ppo, SolvesThePointMass) {
   // seeded and deterministic: 256 envs, 24 steps per iteration, [64, 64] networks, 30 iterations.
   // A return of 50 is unreachable (the target must first be reached); a good policy gets ~45,
   // the initial one ~12.
-  rl::Ppo<float> ppo(small_config(), 256, PointMass::kObs, 0, PointMass::kAct);
+  for (rl::Backend backend : {rl::Backend::Eigen, rl::Backend::Onednn}) {
+  rl::PpoConfig c = small_config();
+  c.backend = backend;
+  rl::Ppo<float> ppo(c, 256, PointMass::kObs, 0, PointMass::kAct);
   rl::Rng rng(1);
   ppo.init(rng);
   PointMass env(256, 2);
@@ -163,11 +166,13 @@ TEST(Ppo, SolvesThePointMass) {
   // returns[0] and [1] are ~0: no episode begun at a reset has finished yet
   const double early = returns[2];
   const double late = (returns[25] + returns[26] + returns[27] + returns[28] + returns[29]) / 5;
-  std::printf("point mass: mean episode return %.2f at iteration 3, %.2f over iterations 26-30\n", early, late);
+  std::printf("point mass, %s: mean episode return %.2f at iteration 3, %.2f over iterations 26-30\n",
+              backend == rl::Backend::Onednn ? "onednn" : "eigen", early, late);
   EXPECT_LT(early, 20.0);
   EXPECT_GT(late, 38.0);
   EXPECT_LT(ppo.policy().mean_std(), 0.85);  // the policy became more certain
 }
+  }
 
 // mean |mu(M o) - M mu(o)| over random observations, M the point mass's mirror y -> -y
 double mirror_error(rl::Ppo<float>& ppo, const rl::Symmetry& s) {
@@ -263,35 +268,49 @@ TEST(Ppo, NoHeapAllocationInTheHotLoop) {
   c.actor_hidden = {32, 32};
   c.critic_hidden = {32, 32};
   c.empirical_normalization = true;
+  for (rl::Backend backend : {rl::Backend::Eigen, rl::Backend::Onednn})
   for (int threads : {1, 2}) {
   c.num_threads = threads;
+  c.backend = backend;
   rl::Ppo<float> ppo(c, 64, PointMass::kObs, 0, PointMass::kAct);
   rl::Rng rng(3);
   ppo.init(rng);
   PointMass env(64, 4);
   iterate(ppo, env, rng);  // warm-up
-  long in_loop = 0;
-  for (int t = 0; t < c.num_steps_per_env; ++t) {
+  // the allocations of one iteration's act, process_env_step, compute_returns and update
+  auto one_iteration = [&] {
+    long in_loop = 0;
+    for (int t = 0; t < c.num_steps_per_env; ++t) {
+      g_allocations = 0;
+      g_counting = true;
+      const float* a = ppo.act(env.obs.data(), nullptr, rng);
+      g_counting = false;
+      in_loop += g_allocations;
+      env.step(a);
+      g_allocations = 0;
+      g_counting = true;
+      ppo.process_env_step(env.reward.data(), env.done.data(), env.time_out.data());
+      g_counting = false;
+      in_loop += g_allocations;
+    }
     g_allocations = 0;
     g_counting = true;
-    const float* a = ppo.act(env.obs.data(), nullptr, rng);
+    ppo.compute_returns(env.obs.data());
+    const rl::PpoStats st = ppo.update(rng);
     g_counting = false;
     in_loop += g_allocations;
-    env.step(a);
-    g_allocations = 0;
-    g_counting = true;
-    ppo.process_env_step(env.reward.data(), env.done.data(), env.time_out.data());
-    g_counting = false;
-    in_loop += g_allocations;
+    EXPECT_EQ(st.num_updates, 20);
+    return in_loop;
+  };
+  const long first = one_iteration(), second = one_iteration();
+  if (backend == rl::Backend::Eigen) {
+    EXPECT_EQ(first, 0) << threads << " thread(s)";
+    EXPECT_EQ(second, 0) << threads << " thread(s)";
+  } else {
+    // oneDNN's execute builds its argument map on the heap inside the library at every call; Herd's code
+    // allocates nothing and creates no primitive in the loop, so every iteration allocates alike
+    EXPECT_EQ(second, first) << threads << " thread(s), onednn";
   }
-  g_allocations = 0;
-  g_counting = true;
-  ppo.compute_returns(env.obs.data());
-  const rl::PpoStats st = ppo.update(rng);
-  g_counting = false;
-  in_loop += g_allocations;
-  EXPECT_EQ(in_loop, 0) << threads << " thread(s)";
-  EXPECT_EQ(st.num_updates, 20);
   }
   // the counter works: a vector allocates
   g_allocations = 0;

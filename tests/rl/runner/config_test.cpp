@@ -84,6 +84,9 @@ TEST(Config, BadValueNamesTheValueAndKey) {
   EXPECT_NE(m.find("must be a map"), std::string::npos) << m;
   m = error_of("ppo:\n  schedule: sometimes\n");
   EXPECT_NE(m.find("'sometimes'"), std::string::npos) << m;
+  m = error_of("ppo:\n  backend: cublas\n");
+  EXPECT_NE(m.find("'cublas'"), std::string::npos) << m;
+  EXPECT_NE(m.find("ppo.backend"), std::string::npos) << m;
   m = error_of("seed: -3\n");
   EXPECT_NE(m.find("'-3'"), std::string::npos) << m;
   // range checks after reading

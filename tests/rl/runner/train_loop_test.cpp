@@ -125,6 +125,26 @@ TEST(TrainLoop, RecipeResumeEqualsAnUninterruptedRun) {
   EXPECT_FALSE(file_bytes(k) == file_bytes(a4));
 }
 
+// the recipe on each backend: 2 iterations train with finite losses, and the first iteration's losses
+// agree (the products differ by rounding only); the config names the backend
+TEST(TrainLoop, RecipeTrainsOnEachBackend) {
+  std::vector<rl::IterationStats> eigen, dnnl;
+  for (const char* b : {"eigen", "onednn"}) {
+    const rl::TrainConfig cfg = recipe({"ppo.num_threads=2", std::string("ppo.backend=") + b});
+    EXPECT_NE(rl::to_yaml(cfg).find(std::string("backend: ") + b), std::string::npos);
+    rl::Trainer t(cfg);
+    auto& out = std::string(b) == "eigen" ? eigen : dnnl;
+    for (int i = 0; i < 2; ++i) out.push_back(t.iterate());
+  }
+  for (const auto* s : {&eigen, &dnnl})
+    for (const rl::IterationStats& st : *s) {
+      EXPECT_TRUE(std::isfinite(st.ppo.value_loss) && std::isfinite(st.ppo.surrogate_loss) && std::isfinite(st.ppo.kl));
+      EXPECT_GT(st.ppo.value_loss, 0);
+    }
+  EXPECT_NEAR(dnnl[0].ppo.value_loss, eigen[0].ppo.value_loss, 1e-3 * eigen[0].ppo.value_loss);
+  EXPECT_NEAR(dnnl[0].ppo.entropy, eigen[0].ppo.entropy, 1e-4 * std::abs(eigen[0].ppo.entropy));
+}
+
 // the cost terms' curriculum factor follows the PPO iteration counter, so a resumed run sets it too
 TEST(TrainLoop, PenaltyScaleFollowsTheIterationAcrossAResume) {
   const std::string ckpt = testing::TempDir() + "/herd_resume_penalty.ckpt";
