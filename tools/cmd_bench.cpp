@@ -1,5 +1,6 @@
 // herd bench: Herd's batched engine against MuJoCo 2.2.2 on the same scenes in one run
-// (tools/support/bench.h): a table on stdout, progress on stderr, JSON with --json.
+// (tools/support/bench.h), or with --ppo PPO's update per backend against the FMA peak
+// (tools/support/ppo_bench.h): a table on stdout, progress on stderr, JSON with --json.
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -13,12 +14,15 @@
 #include "robot/anymal_d.h"
 #include "tools/command.h"
 #include "tools/support/bench.h"
+#include "tools/support/ppo_bench.h"
 
 namespace {
 
 struct Options {
   bool quick = false;
   bool profile = false;
+  bool ppo = false;
+  std::string ppo_networks, ppo_backends, ppo_envs, ppo_epochs;
   std::string json;
   std::string scenes, envs, threads, policy_envs;
   std::string repeats, steps, cell_seconds, cell_budget, settle, prototypes, noise, seed;
@@ -104,7 +108,46 @@ tools::BenchOptions resolve(const Options& a) {
   return o;
 }
 
+tools::PpoBenchOptions resolve_ppo(const Options& a) {
+  tools::PpoBenchOptions o;
+  if (!a.ppo_networks.empty()) o.networks = split("--ppo-networks", a.ppo_networks);
+  if (!a.ppo_backends.empty()) {
+    o.backends.clear();
+    for (const std::string& b : split("--ppo-backends", a.ppo_backends)) {
+      if (b == "eigen") o.backends.push_back(rl::Backend::Eigen);
+      else if (b == "onednn") o.backends.push_back(rl::Backend::Onednn);
+      else throw std::invalid_argument("--ppo-backends: '" + b + "' is not eigen or onednn");
+    }
+  }
+  if (!a.threads.empty()) o.threads = parse_ints("--threads", a.threads, 1);
+  if (!a.repeats.empty()) o.repeats = parse_count("--repeats", a.repeats, 1);
+  if (!a.ppo_envs.empty()) o.num_envs = parse_count("--ppo-envs", a.ppo_envs, 1);
+  if (!a.ppo_epochs.empty()) o.epochs = parse_count("--ppo-epochs", a.ppo_epochs, 1);
+  if (a.quick) o.epochs = 1;
+  return o;
+}
+
+void write_json(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path, std::ios::trunc);
+  f << j.dump(2) << "\n";
+  if (!f) throw std::runtime_error("--json " + path + ": writing failed");
+}
+
 void run(const Options& a) {
+  if (!a.json.empty()) {
+    std::ofstream probe(a.json, std::ios::app);
+    if (!probe) throw std::runtime_error("--json " + a.json + ": cannot open the file for writing");
+  }
+  if (a.ppo) {
+    const tools::PpoBenchReport r = tools::run_ppo_bench(resolve_ppo(a), [](const std::string& line) {
+      std::fprintf(stderr, "%s\n", line.c_str());
+      std::fflush(stderr);
+    });
+    std::printf("%s", tools::ppo_bench_table(r).c_str());
+    std::fflush(stdout);
+    if (!a.json.empty()) write_json(a.json, tools::ppo_bench_json(r));
+    return;
+  }
   const tools::BenchOptions o = resolve(a);
   // fail on an unwritable --json before minutes of measuring
   if (!a.json.empty()) {
@@ -118,11 +161,7 @@ void run(const Options& a) {
   });
   std::printf("%s", tools::bench_table(r).c_str());
   std::fflush(stdout);
-  if (!a.json.empty()) {
-    std::ofstream f(a.json, std::ios::trunc);
-    f << tools::bench_json(r).dump(2) << "\n";
-    if (!f) throw std::runtime_error("--json " + a.json + ": writing failed");
-  }
+  if (!a.json.empty()) write_json(a.json, tools::bench_json(r));
 }
 
 const bool registered = tools::register_command(
@@ -141,7 +180,16 @@ const bool registered = tools::register_command(
           "--cell-seconds, at least one (MuJoCo at 16384 envs: one step per env, ~1-2 s). Full run: "
           "envs 1,64,1024,4096,16384, 5 repetitions of ~0.3 s, policy step at 4096 and 16384 envs; --quick: envs "
           "1,64,4096, 16 prototypes, 3 repetitions of ~0.1 s within 1.5 s, policy step at 4096 envs.");
-      sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs), 16 prototypes, shorter repetitions");
+      sub.add_flag("--quick", o->quick, "fewer sizes (1, 64, 4096 envs), 16 prototypes, shorter repetitions; "
+                                        "with --ppo one learning epoch per update");
+      sub.add_flag("--ppo", o->ppo,
+                   "PPO's update instead (flat [128,128,128] 48 obs and exp_c [512,256,128] 323 obs, 4096 envs, "
+                   "24,576-sample minibatches) per backend and --threads: seconds, GFLOP/s, fraction of an FMA "
+                   "loop's GFLOP/s on the same threads in the same run; the minibatch's products timed apart");
+      sub.add_option("--ppo-networks", o->ppo_networks, "with --ppo: comma list of flat, exp_c (default both)");
+      sub.add_option("--ppo-backends", o->ppo_backends, "with --ppo: comma list of eigen, onednn (default both)");
+      sub.add_option("--ppo-envs", o->ppo_envs, "with --ppo: envs of the rollout (default 4096)");
+      sub.add_option("--ppo-epochs", o->ppo_epochs, "with --ppo: learning epochs per update (default 5)");
       sub.add_flag("--profile", o->profile,
                    "also time Herd's stages (sim::EngineProfile) in one extra repetition per scene at the largest "
                    "--envs, 1 thread");

@@ -167,3 +167,35 @@ TEST(CmdBench, BadFlagsAreErrorsNamingFlagAndValue) {
   EXPECT_NE(bad_json.status, 0) << bad_json.out;
   EXPECT_NE(bad_json.out.find("/nonexistent_dir/x.json"), std::string::npos) << bad_json.out;
 }
+
+// herd bench --ppo on a tiny rollout: a row per network, backend and thread count with the keys,
+// positive and finite; the FMA loop's figure for each thread count
+TEST(CmdBench, PpoRowsPerBackendAndThreads) {
+  const std::string path = temp_path("herd_bench_ppo_test");
+  const HerdRun r = herd("bench --ppo --ppo-networks flat --threads 1,2 --ppo-envs 64 --ppo-epochs 1 --repeats 1 --json " +
+                         path, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("FMA loop"), std::string::npos) << r.out;
+  std::ifstream f(path);
+  ASSERT_TRUE(f) << path;
+  const nlohmann::json j = nlohmann::json::parse(f);
+  std::remove(path.c_str());
+  const auto& rows = j.at("ppo");
+  ASSERT_EQ(rows.size(), 4u) << rows.dump(1);
+  std::set<std::pair<std::string, int>> seen;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("network"), "flat");
+    seen.insert({row.at("backend").get<std::string>(), row.at("threads").get<int>()});
+    for (const char* k : {"update_s", "gflops", "peak_fraction", "gemm_s", "gemm_gflops", "gemm_peak_fraction"}) {
+      const double v = row.at(k).get<double>();
+      EXPECT_TRUE(std::isfinite(v) && v > 0) << k << " = " << v;
+    }
+  }
+  EXPECT_EQ(seen, (std::set<std::pair<std::string, int>>{{"eigen", 1}, {"eigen", 2}, {"onednn", 1}, {"onednn", 2}}));
+  ASSERT_EQ(j.at("fma_peak").size(), 2u);
+  EXPECT_GT(j.at("fma_peak")[0].at("gflops").get<double>(), 0);
+  // a bad backend is named
+  const HerdRun bad = herd("bench --ppo --ppo-backends cublas");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("cublas"), std::string::npos) << bad.out;
+}
