@@ -148,7 +148,10 @@ TEST(Ppo, SolvesThePointMass) {
   // seeded and deterministic: 256 envs, 24 steps per iteration, [64, 64] networks, 30 iterations.
   // A return of 50 is unreachable (the target must first be reached); a good policy gets ~45,
   // the initial one ~12.
-  rl::Ppo<float> ppo(small_config(), 256, PointMass::kObs, 0, PointMass::kAct);
+  for (rl::Backend backend : {rl::Backend::Eigen, rl::Backend::Onednn}) {
+  rl::PpoConfig c = small_config();
+  c.backend = backend;
+  rl::Ppo<float> ppo(c, 256, PointMass::kObs, 0, PointMass::kAct);
   rl::Rng rng(1);
   ppo.init(rng);
   PointMass env(256, 2);
@@ -163,11 +166,13 @@ TEST(Ppo, SolvesThePointMass) {
   // returns[0] and [1] are ~0: no episode begun at a reset has finished yet
   const double early = returns[2];
   const double late = (returns[25] + returns[26] + returns[27] + returns[28] + returns[29]) / 5;
-  std::printf("point mass: mean episode return %.2f at iteration 3, %.2f over iterations 26-30\n", early, late);
+  std::printf("point mass, %s: mean episode return %.2f at iteration 3, %.2f over iterations 26-30\n",
+              backend == rl::Backend::Onednn ? "onednn" : "eigen", early, late);
   EXPECT_LT(early, 20.0);
   EXPECT_GT(late, 38.0);
   EXPECT_LT(ppo.policy().mean_std(), 0.85);  // the policy became more certain
 }
+  }
 
 // mean |mu(M o) - M mu(o)| over random observations, M the point mass's mirror y -> -y
 double mirror_error(rl::Ppo<float>& ppo, const rl::Symmetry& s) {
@@ -227,15 +232,17 @@ TEST(Ppo, SameSeedsSameParameters) {
   EXPECT_EQ(run(), run());
 }
 
-// the part count (ppo.num_threads) decides the results, not the pool: 2 parts on a pool of its own,
-// on a shared pool of 1 or 3 threads give the same bits; 1 part differs (the comparison can fail)
-TEST(Ppo, PartCountNotPoolDecidesTheResults) {
-  auto run = [](int parts, base::ThreadPool* pool) {
+// the chunk count (ppo.num_chunks) decides the results, not the threads: 3 chunks on 1 or 2 threads of
+// a pool of its own, on a shared pool of 1 or 3 threads, all threads or one, give the same bits;
+// 2 chunks differ (the comparison can fail)
+TEST(Ppo, ChunkCountNotThreadsDecidesTheResults) {
+  auto run = [](int chunks, int threads, base::ThreadPool* pool) {
     rl::PpoConfig c = small_config();
-    c.num_threads = parts;
+    c.num_chunks = chunks;
+    c.num_threads = threads;
     auto ppo = pool ? std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct, *pool)
                     : std::make_unique<rl::Ppo<float>>(c, 32, PointMass::kObs, 0, PointMass::kAct);
-    EXPECT_EQ(ppo->parts().count, parts);
+    EXPECT_EQ(ppo->parts().count, chunks);
     rl::Rng rng(5);
     ppo->init(rng);
     PointMass env(32, 6);
@@ -244,10 +251,12 @@ TEST(Ppo, PartCountNotPoolDecidesTheResults) {
     return std::vector<float>(p.data(), p.data() + p.size());
   };
   base::ThreadPool one(1), three(3);
-  const std::vector<float> own = run(2, nullptr);
-  EXPECT_EQ(run(2, &one), own);
-  EXPECT_EQ(run(2, &three), own);
-  EXPECT_NE(run(1, &three), own);
+  const std::vector<float> serial = run(3, 1, nullptr);
+  EXPECT_EQ(run(3, 2, nullptr), serial);
+  EXPECT_EQ(run(3, 1, &one), serial);
+  EXPECT_EQ(run(3, 0, &three), serial);
+  EXPECT_EQ(run(3, 2, &three), serial);
+  EXPECT_NE(run(2, 0, &three), serial);
 }
 
 TEST(Ppo, NoHeapAllocationInTheHotLoop) {
@@ -259,35 +268,49 @@ TEST(Ppo, NoHeapAllocationInTheHotLoop) {
   c.actor_hidden = {32, 32};
   c.critic_hidden = {32, 32};
   c.empirical_normalization = true;
+  for (rl::Backend backend : {rl::Backend::Eigen, rl::Backend::Onednn})
   for (int threads : {1, 2}) {
   c.num_threads = threads;
+  c.backend = backend;
   rl::Ppo<float> ppo(c, 64, PointMass::kObs, 0, PointMass::kAct);
   rl::Rng rng(3);
   ppo.init(rng);
   PointMass env(64, 4);
   iterate(ppo, env, rng);  // warm-up
-  long in_loop = 0;
-  for (int t = 0; t < c.num_steps_per_env; ++t) {
+  // the allocations of one iteration's act, process_env_step, compute_returns and update
+  auto one_iteration = [&] {
+    long in_loop = 0;
+    for (int t = 0; t < c.num_steps_per_env; ++t) {
+      g_allocations = 0;
+      g_counting = true;
+      const float* a = ppo.act(env.obs.data(), nullptr, rng);
+      g_counting = false;
+      in_loop += g_allocations;
+      env.step(a);
+      g_allocations = 0;
+      g_counting = true;
+      ppo.process_env_step(env.reward.data(), env.done.data(), env.time_out.data());
+      g_counting = false;
+      in_loop += g_allocations;
+    }
     g_allocations = 0;
     g_counting = true;
-    const float* a = ppo.act(env.obs.data(), nullptr, rng);
+    ppo.compute_returns(env.obs.data());
+    const rl::PpoStats st = ppo.update(rng);
     g_counting = false;
     in_loop += g_allocations;
-    env.step(a);
-    g_allocations = 0;
-    g_counting = true;
-    ppo.process_env_step(env.reward.data(), env.done.data(), env.time_out.data());
-    g_counting = false;
-    in_loop += g_allocations;
+    EXPECT_EQ(st.num_updates, 20);
+    return in_loop;
+  };
+  const long first = one_iteration(), second = one_iteration();
+  if (backend == rl::Backend::Eigen) {
+    EXPECT_EQ(first, 0) << threads << " thread(s)";
+    EXPECT_EQ(second, 0) << threads << " thread(s)";
+  } else {
+    // oneDNN's execute builds its argument map on the heap inside the library at every call; Herd's code
+    // allocates nothing and creates no primitive in the loop, so every iteration allocates alike
+    EXPECT_EQ(second, first) << threads << " thread(s), onednn";
   }
-  g_allocations = 0;
-  g_counting = true;
-  ppo.compute_returns(env.obs.data());
-  const rl::PpoStats st = ppo.update(rng);
-  g_counting = false;
-  in_loop += g_allocations;
-  EXPECT_EQ(in_loop, 0) << threads << " thread(s)";
-  EXPECT_EQ(st.num_updates, 20);
   }
   // the counter works: a vector allocates
   g_allocations = 0;
