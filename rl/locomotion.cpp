@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/format.h"
 #include "base/sections.h"
 #include "base/thread_pool.h"
 #include "robot/anymal_d.h"
@@ -48,6 +49,13 @@ struct EnvBook {
   EnvRng rng;
 };
 
+// the first entry that blew up in an env's step: kind 'q' or 'v' (state) or 'r' (reward term)
+struct BlowUp {
+  char kind = 0;
+  int index = 0;
+  double value = 0.0;
+};
+
 // the saved state's format; its versions before 6 were laid out before the sections
 constexpr base::RetiredVersion kRetiredStates[] = {
     {3, "written by a Herd before the feet_slide reward term and four foot contact slots (17 Dec): start a new "
@@ -79,7 +87,8 @@ struct LocomotionImpl {
   std::vector<EnvBook> book;
   std::vector<float> obs, rew, targets;
   std::vector<double> rew_full;  // the last step's rewards at penalty_scale 1
-  std::vector<uint8_t> done, timeout, term;
+  std::vector<uint8_t> done, timeout, term, blown;
+  std::vector<BlowUp> blow_ups;  // per env: the cause of its last blow-up
   std::vector<StepTrace> traces;
   std::vector<EpisodeRecord> finished;
 
@@ -93,7 +102,7 @@ struct LocomotionImpl {
         kin(size_t(pool.size()), sim::Kinematics<double>(m)), phys(m, c, num_envs, pool, first_field(t).res()),
         q_default(robot::anymal_d_default_joint_angles(m)), book(num_envs), obs(size_t(nobs) * num_envs),
         rew(num_envs), targets(size_t(num_envs) * kNumActions), rew_full(num_envs), done(num_envs), timeout(num_envs),
-        term(num_envs), traces(num_envs) {
+        term(num_envs), blown(num_envs), blow_ups(num_envs), traces(num_envs) {
     finished.reserve(n);
     for (int e = 0; e < n; ++e) {
       book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
@@ -179,6 +188,17 @@ struct LocomotionImpl {
     add_observation_noise(cfg, o, [&] { return b.rng.uniform(); });
   }
 
+  // the first state entry not finite or beyond kBlowUpSpeed, else the first reward term not finite
+  BlowUp find_blow_up(const float* q, const float* v, const std::array<double, kNumRewardTerms>& r) const {
+    for (int i = 0; i < phys.nq(); ++i)
+      if (!std::isfinite(q[i])) return {'q', i, q[i]};
+    for (int i = 0; i < phys.nv(); ++i)
+      if (!(std::abs(v[i]) <= kBlowUpSpeed)) return {'v', i, v[i]};
+    for (int k = 0; k < kNumRewardTerms; ++k)
+      if (!std::isfinite(r[k])) return {'r', k, r[k]};
+    return {};
+  }
+
   // env e after the physics step: rewards, flags, trace
   void score_env(int part, int e, const float* a) {
     EnvBook& b = book[e];
@@ -224,10 +244,15 @@ struct LocomotionImpl {
     double full = 0.0;
     reward_terms(cfg, in, dt(), r, &full);
     double total = 0;
-    for (int k = 0; k < kNumRewardTerms; ++k) total += r[k], b.sums[k] += r[k];
+    for (int k = 0; k < kNumRewardTerms; ++k) total += r[k];
     for (int j = 0; j < 12; ++j) b.last_action[j] = a[j], b.last_joint_vel[j] = v[6 + j];
-    // a state that is not finite ends the episode as a fall (reported through the trace)
-    const bool finite = std::isfinite(total) && std::isfinite(q[2]);
+    // a blown-up step ends the episode as a fall (reported through the trace) and adds nothing to its sums
+    const BlowUp bad = find_blow_up(q, v, r);
+    const bool finite = bad.kind == 0;
+    blown[e] = !finite;
+    if (!finite) blow_ups[e] = bad;
+    if (finite)
+      for (int k = 0; k < kNumRewardTerms; ++k) b.sums[k] += r[k];
     const bool terminated = phys.base_force(e) > cfg.base_contact_threshold || !finite;
     // the reward as handed out: 0 for a non-finite step, clipped at 0 under only_positive_rewards
     auto handed = [&](double x) { return finite ? (cfg.only_positive_rewards ? std::max(x, 0.0) : x) : 0.0; };
@@ -288,6 +313,15 @@ const uint8_t* Locomotion::dones() const { return impl_->done.data(); }
 const uint8_t* Locomotion::time_outs() const { return impl_->timeout.data(); }
 const std::vector<EpisodeRecord>& Locomotion::finished() const { return impl_->finished; }
 const StepTrace& Locomotion::trace(int env) const { return impl_->traces.at(env); }
+const uint8_t* Locomotion::blown_up() const { return impl_->blown.data(); }
+
+std::string Locomotion::blow_up_cause(int env) const {
+  const BlowUp& b = impl_->blow_ups.at(env);
+  if (!impl_->blown.at(env)) return "";
+  const std::string what = b.kind == 'r' ? std::string("reward term ") + reward_term_name(b.index)
+                                         : std::string(1, b.kind) + "[" + std::to_string(b.index) + "]";
+  return what + " = " + base::num(b.value);
+}
 int Locomotion::task(int env) const { return impl_->book.at(env).task; }
 int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
 double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
@@ -357,6 +391,7 @@ void Locomotion::step(const float* actions) {
     r.reward = b.reward_sum;
     r.full_weight_reward = b.full_weight_sum;
     r.partial = b.partial != 0;
+    r.blown_up = I.blown[e] != 0;
     r.command = {b.command[0], b.command[1], b.command[2]};
     I.finished.push_back(r);
     b.task = I.source->next_task(e);

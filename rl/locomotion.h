@@ -244,6 +244,7 @@ struct EpisodeRecord {
   double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
   double full_weight_reward = 0.0; // the curricula's score: env.curriculum_signal's terms at penalty_scale 1 (same clip)
   bool partial = false;            // started mid-way by randomize_episode_lengths (init_at_random_ep_len)
+  bool blown_up = false;           // ended by a blow-up (terminated too); its last step adds nothing to the sums
   std::array<double, kNumRewardTerms> terms{};
   std::array<double, 3> command{};
 };
@@ -255,6 +256,9 @@ struct StepTrace {
   std::array<double, 3> lin_vel_b{}, ang_vel_b{};
   bool done = false, terminated = false;
 };
+
+// a state entry faster than this (m/s or rad/s, far beyond any motion of the robot) has blown up
+inline constexpr double kBlowUpSpeed = 1e3;
 
 struct LocomotionImpl;
 
@@ -293,6 +297,11 @@ class Locomotion {
   const uint8_t* dones() const;        // N
   const uint8_t* time_outs() const;    // N
   const std::vector<EpisodeRecord>& finished() const;  // episodes that ended in the last step
+  // N: 1 when the env blew up in the last step (a q or v entry not finite, a v entry beyond
+  // kBlowUpSpeed, or a reward term not finite): it was terminated, handed reward 0 and reset alone
+  const uint8_t* blown_up() const;
+  // what blew up in env's last step, e.g. "v[9] = 1.6e+04" or "reward term joint_vel = nan"
+  std::string blow_up_cause(int env) const;
   const StepTrace& trace(int env) const;
   int task(int env) const;
   int episode_length(int env) const;

@@ -176,6 +176,9 @@ void apply(Restored<S>& r, Ppo<S>& ppo) {
 
 template <class S>
 void save_checkpoint(const std::string& path, const Ppo<S>& ppo, std::string_view user_blob) {
+  // a non-finite number would poison every run resumed from the file: refuse before writing
+  if (const std::string bad = ppo.non_finite(); !bad.empty())
+    throw std::runtime_error("checkpoint " + path + ": not written: " + bad + " is not finite");
   const ActorCritic<S>& ac = ppo.policy();
   base::SectionWriter w(kFormat);
   const std::vector<int32_t> shape = shape_of(ppo);

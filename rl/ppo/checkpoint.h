@@ -16,7 +16,8 @@ namespace rl {
 inline constexpr uint32_t kCheckpointVersion = 1;
 
 // writes the file atomically (base::write_file_atomically): an existing checkpoint at path is
-// replaced whole or not at all. Throws std::runtime_error naming the file.
+// replaced whole or not at all. Throws std::runtime_error naming the file, and writes nothing when a
+// number of the state is not finite (Ppo::non_finite).
 template <class S>
 void save_checkpoint(const std::string& path, const Ppo<S>& ppo, std::string_view user_blob = {});
 

@@ -418,6 +418,31 @@ const S* Ppo<S>::act_inference(const S* obs, int b) {
   return policy_.act_inference(infer_obs_.data(), b);
 }
 
+template <class S>
+std::string Ppo<S>::non_finite() const {
+  auto first = [](const char* what, const S* x, Eigen::Index n) -> std::string {
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!std::isfinite(double(x[i]))) return std::string(what) + " " + std::to_string(i) + " = " + std::to_string(double(x[i]));
+    return "";
+  };
+  const ActorCritic<S>& ac = policy_;
+  std::string bad = first("actor parameter", ac.params().data() + ac.actor_offset(), ac.actor_size());
+  if (bad.empty()) bad = first("critic parameter", ac.params().data() + ac.critic_offset(), ac.critic_size());
+  if (bad.empty()) bad = first("action std", ac.std(), ac.num_actions());
+  if (bad.empty()) bad = first("Adam first moment", optimizer_.m().data(), optimizer_.size());
+  if (bad.empty()) bad = first("Adam second moment", optimizer_.v().data(), optimizer_.size());
+  for (const auto* n : {&obs_norm_, &critic_obs_norm_}) {
+    if (!bad.empty() || !n->has_value()) continue;
+    bad = first(n == &obs_norm_ ? "observation normalizer mean" : "critic observation normalizer mean", (*n)->mean().data(),
+                (*n)->mean().size());
+    if (bad.empty())
+      bad = first(n == &obs_norm_ ? "observation normalizer variance" : "critic observation normalizer variance",
+                  (*n)->var().data(), (*n)->var().size());
+  }
+  if (bad.empty() && !std::isfinite(lr_)) bad = "learning rate = " + std::to_string(lr_);
+  return bad;
+}
+
 template double clip_grad_norm(std::span<float>, std::span<float>, double);
 template double clip_grad_norm(std::span<double>, std::span<double>, double);
 template class Ppo<float>;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 
 #include "rl/ppo/actor_critic.h"
 #include "rl/ppo/adam.h"
@@ -106,6 +107,9 @@ class Ppo {
   const std::optional<EmpiricalNormalizer<S>>& critic_obs_normalizer() const { return critic_obs_norm_; }
   double learning_rate() const { return lr_; }
   void set_learning_rate(double lr) { lr_ = lr; }
+  // the first parameter, Adam moment or normalizer statistic that is not finite, e.g. "critic
+  // parameter 17 = nan"; empty when every one is
+  std::string non_finite() const;
   // completed updates (PPO iterations)
   int64_t iteration() const { return iteration_; }
   void set_iteration(int64_t it) { iteration_ = it; }

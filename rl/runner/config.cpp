@@ -173,6 +173,7 @@ void visit(V& v, TrainConfig& c) {
   v.field("save_interval", c.save_interval);
   v.field("num_threads", c.num_threads);
   v.field("init_at_random_ep_len", c.init_at_random_ep_len);
+  v.field("max_blown_up_share", c.max_blown_up_share);
   v.section("env", [&] { visit(v, c.env); });
   v.section("tasks", [&] {
     v.section("vx", [&] { visit(v, c.tasks.vx); });
@@ -434,6 +435,8 @@ void validate(const TrainConfig& c) {
   req(c.max_iterations >= 0, "max_iterations", std::to_string(c.max_iterations), "must be >= 0");
   req(c.save_interval >= 1, "save_interval", std::to_string(c.save_interval), "must be >= 1");
   req(c.num_threads >= 1, "num_threads", std::to_string(c.num_threads), "must be >= 1");
+  req(c.max_blown_up_share >= 0 && c.max_blown_up_share <= 1, "max_blown_up_share", base::num(c.max_blown_up_share),
+      "must be in [0, 1]");
   for (const auto& [name, a] : {std::pair{"vx", c.tasks.vx}, {"vy", c.tasks.vy}, {"wz", c.tasks.wz}}) {
     req(std::isfinite(a.lo) && a.lo >= 0, std::string("tasks.") + name + ".lo", std::to_string(a.lo), "must be >= 0 (a |command| range)");
     req(std::isfinite(a.hi) && a.hi >= a.lo, std::string("tasks.") + name + ".hi", std::to_string(a.hi), "must be >= lo");

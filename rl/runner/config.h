@@ -46,6 +46,8 @@ struct TrainConfig {
   // rsl_rl's learn(init_at_random_ep_len=True), as legged_gym's and IsaacLab's train scripts call it:
   // each env's first episode starts at a random step, so time-outs do not all fall on one iteration
   bool init_at_random_ep_len = true;
+  // training stops when more than this share of the envs blow up in one iteration (rl::Locomotion::blown_up)
+  double max_blown_up_share = 0.01;
   rl::LocomotionConfig env;
   TaskSpaceSpec tasks;
   curriculum::CurriculumConfig curriculum;

@@ -48,6 +48,36 @@ std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs
 
 // ---- the trainer ----
 
+namespace {
+
+// a non-finite value or return (a diverged critic) stops training before anything learns from it
+void check_values(int64_t it, const rl::Ppo<float>& ppo) {
+  const rl::RolloutStorage<float>& rs = ppo.storage();
+  const int n = ppo.num_envs();
+  for (Eigen::Index k = 0; k < rs.values.size(); ++k) {
+    const bool value_ok = std::isfinite(rs.values[k]);
+    if (value_ok && std::isfinite(rs.returns[k])) continue;
+    const std::string p = ppo.non_finite();
+    throw std::runtime_error(fmt::format("iteration {}: the {} of env {} at step {} is {}{}", it,
+                                         value_ok ? "return" : "value", k % n, k / n,
+                                         value_ok ? rs.returns[k] : rs.values[k], p.empty() ? "" : " (" + p + ")"));
+  }
+}
+
+// training stops at a non-finite loss, gradient norm or parameter, naming each
+void check_update(int64_t it, const rl::PpoStats& s, const rl::Ppo<float>& ppo) {
+  std::string bad;
+  const std::pair<const char*, double> quantities[] = {{"value loss", s.value_loss}, {"surrogate loss", s.surrogate_loss},
+                                                       {"entropy", s.entropy},       {"KL", s.kl},
+                                                       {"symmetry loss", s.mirror_loss}, {"gradient norm", s.grad_norm}};
+  for (const auto& [name, x] : quantities)
+    if (!std::isfinite(x)) bad += fmt::format("{}{} = {}", bad.empty() ? "" : ", ", name, x);
+  if (const std::string p = ppo.non_finite(); !p.empty()) bad += (bad.empty() ? "" : ", ") + p;
+  if (!bad.empty()) throw std::runtime_error(fmt::format("iteration {}: the PPO update is not finite: {}", it, bad));
+}
+
+}  // namespace
+
 Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {
   validate(cfg_);
   curriculum::CurriculumConfig cc = cfg_.curriculum;
@@ -65,6 +95,8 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   stage_log_ = std::make_unique<StageLog>(cur_->space(), cfg_.num_envs, env_->max_episode_length());
   for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e), cfg_.init_at_random_ep_len);
   gae_scores_ = std::make_unique<AbsGaeScores>(cfg_.num_envs);
+  ppo_time_outs_.resize(size_t(cfg_.num_envs));
+  blown_envs_.resize(size_t(cfg_.num_envs));
 }
 
 Trainer::~Trainer() = default;
@@ -77,18 +109,31 @@ IterationStats Trainer::iterate() {
   // a pure function of the iteration counter, so a resumed run sets the same factor
   st.penalty_scale = rl::penalty_scale(cfg_.env, ppo_->iteration());
   env_->set_penalty_scale(st.penalty_scale);
+  const int64_t it = ppo_->iteration() + 1;  // the iteration this call runs, as the console counts
   std::array<double, rl::kNumRewardTerms> sums{};
+  std::fill(blown_envs_.begin(), blown_envs_.end(), uint8_t(0));
+  masked_.clear();
   for (int t = 0; t < T; ++t) {
     const float* actions = ppo_->act(env_->observations(), nullptr, rng_);
     env_->step(actions);
-    ppo_->process_env_step(env_->rewards(), env_->dones(), env_->time_outs());
+    // a blow-up is the simulator's failure, not the policy's: PPO bootstraps it as a time-out
+    const uint8_t* blown = env_->blown_up();
+    for (int e = 0; e < cfg_.num_envs; ++e) {
+      ppo_time_outs_[e] = env_->time_outs()[e] | blown[e];
+      if (!blown[e]) continue;
+      if (masked_.empty()) st.first_blow_up = fmt::format("env {} at step {}: {}", e, t, env_->blow_up_cause(e));
+      masked_.emplace_back(t, e);
+      blown_envs_[e] = 1;
+    }
+    ppo_->process_env_step(env_->rewards(), env_->dones(), ppo_time_outs_.data());
     // the stage log's EPTE-SP trackers; a finished env starts its next episode
     for (int e = 0; e < cfg_.num_envs; ++e) {
       const rl::StepTrace& tr = env_->trace(e);
-      stage_log_->step(e, tr, env_->full_weight_rewards()[e]);
+      if (!blown[e]) stage_log_->step(e, tr, env_->full_weight_rewards()[e]);  // a blown-up episode is counted apart
       if (tr.done) stage_log_->start(e, env_->task(e));
     }
     for (const rl::EpisodeRecord& r : env_->finished()) {
+      if (r.blown_up) continue;  // counted apart, fed to nothing
       // fed to the curriculum once the rollout's GAE is known; a partial first episode is not
       if (!r.partial) pending_.emplace_back(t, r);
       rew_buffer_.push_back(r.reward);
@@ -98,7 +143,14 @@ IterationStats Trainer::iterate() {
       st.episodes += 1;
     }
   }
+  st.blown_up = int(std::count(blown_envs_.begin(), blown_envs_.end(), uint8_t(1)));
+  if (st.blown_up > cfg_.max_blown_up_share * cfg_.num_envs)
+    throw std::runtime_error(fmt::format(
+        "iteration {}: {} of {} envs ({}%) blew up, more than max_blown_up_share = {}%; the first: {}", it, st.blown_up,
+        cfg_.num_envs, base::num(100.0 * st.blown_up / cfg_.num_envs, 3), base::num(100.0 * cfg_.max_blown_up_share),
+        st.first_blow_up));
   ppo_->compute_returns(env_->observations());
+  check_values(it, *ppo_);
   // the finished episodes with their mean |GAE| (PLR's score; logged for every strategy)
   const rl::RolloutStorage<float>& rs = ppo_->storage();
   gae_scores_->add_rollout(T, cfg_.num_envs, rs.returns.data(), rs.values.data(), rs.dones.data(), episode_gae_);
@@ -110,8 +162,16 @@ IterationStats Trainer::iterate() {
     cur_->add_episode(r.task, r.full_weight_reward, g);
   }
   pending_.clear();
+  // a blown-up sample teaches nothing: advantage 0 (no surrogate gradient), value target its own value
+  rl::RolloutStorage<float>& rw = ppo_->storage();
+  for (const auto& [t, e] : masked_) {
+    const size_t k = size_t(t) * cfg_.num_envs + e;
+    rw.advantages[k] = 0.0f;
+    rw.returns[k] = rw.values[k];
+  }
   const auto t1 = clock::now();
   st.ppo = ppo_->update(rng_);
+  check_update(it, st.ppo, *ppo_);
   used_dist_ = cur_->distribution();
   st.stage_closed = cur_->end_iteration();
   if (st.stage_closed) stage_log_->end_stage(*cur_, used_dist_);
@@ -195,7 +255,8 @@ std::vector<std::string> metric_tags() {
   std::vector<std::string> t = {"Loss/value_function", "Loss/surrogate",    "Loss/entropy",
                                 "Loss/learning_rate",  "Policy/mean_noise_std", "Perf/total_fps",
                                 "Perf/collection time", "Perf/learning_time", "Train/mean_reward",
-                                "Train/mean_episode_length", "Train/penalty_scale", "Loss/symmetry"};
+                                "Train/mean_episode_length", "Train/penalty_scale", "Loss/symmetry",
+                                "Train/blown_up_envs"};
   for (int k = 0; k < rl::kNumRewardTerms; ++k) t.push_back(std::string("Episode_Reward/") + rl::reward_term_name(k));
   return t;
 }
@@ -209,6 +270,7 @@ std::vector<std::optional<double>> metric_values(const IterationStats& s) {
   v.push_back(s.has_episodes ? std::optional(s.mean_episode_length) : std::nullopt);
   v.push_back(s.penalty_scale);
   v.push_back(s.ppo.mirror_loss);
+  v.push_back(s.blown_up);
   for (int k = 0; k < rl::kNumRewardTerms; ++k)
     v.push_back(s.episodes ? std::optional(s.episode_terms[k]) : std::nullopt);
   return v;
@@ -239,6 +301,7 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
     line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));
   }
   if (s.penalty_scale < 1.0) line("Penalty scale", fmt::format("{:.3f}", s.penalty_scale));
+  if (s.blown_up) line("Blown-up envs (reset, masked)", fmt::format("{} (first: {})", s.blown_up, s.first_blow_up));
   if (s.episodes)
     for (int k = 0; k < rl::kNumRewardTerms; ++k)
       line(std::string("Mean episode ") + rl::reward_term_name(k), fmt::format("{:.4f}", s.episode_terms[k]));
@@ -317,21 +380,31 @@ std::string train(const TrainOptions& opt) {
   const int64_t first = tr.iteration(), last = first + cfg.max_iterations;
   const auto start = std::chrono::steady_clock::now();
   int64_t steps = 0;
-  while (tr.iteration() < last) {
-    const IterationStats s = tr.iterate();
-    steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
-    metrics.write(s);
-    if (opt.out) {
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = total / double(s.iteration - first) * double(last - s.iteration);
-      print_block(*opt.out, s, last, total, eta, steps);
-      if (s.stage_closed)
-        *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
-                 << fmt::format("{:.3f}", s.success_rate) << "\n";
+  std::string saved;  // the newest checkpoint of this run
+  auto save = [&](int64_t iteration) {
+    saved = (dir / checkpoint_name(iteration)).string();
+    tr.save(saved);
+  };
+  try {
+    while (tr.iteration() < last) {
+      const IterationStats s = tr.iterate();
+      steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
+      metrics.write(s);
+      if (opt.out) {
+        const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double eta = total / double(s.iteration - first) * double(last - s.iteration);
+        print_block(*opt.out, s, last, total, eta, steps);
+        if (s.stage_closed)
+          *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
+                   << fmt::format("{:.3f}", s.success_rate) << "\n";
+      }
+      if (s.iteration % cfg.save_interval == 0 || s.iteration == last) save(s.iteration);
     }
-    if (s.iteration % cfg.save_interval == 0 || s.iteration == last) tr.save((dir / checkpoint_name(s.iteration)).string());
+    if (cfg.max_iterations == 0) save(tr.iteration());
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{} (run folder {}: {})", e.what(), dir.string(),
+                                         saved.empty() ? "no checkpoint written" : "its newest checkpoint " + saved + " is kept"));
   }
-  if (cfg.max_iterations == 0) tr.save((dir / checkpoint_name(tr.iteration())).string());
   return dir.string();
 }
 

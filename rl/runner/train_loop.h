@@ -54,6 +54,8 @@ struct IterationStats {
   bool stage_closed = false;     // a curriculum stage closed at this iteration (stage_log rows written)
   double success_rate = 0.0;     // StageLog::success_rate() after the last closed stage
   double penalty_scale = 1.0;    // the cost terms' curriculum factor of this iteration (env.penalty_scale_*)
+  int blown_up = 0;              // envs that blew up in this iteration: each reset alone, its step masked out of PPO's batch
+  std::string first_blow_up;     // the first of them: "env <e> at step <t>: <cause>"
 };
 
 // the model, terrain, curriculum, task and PPO of a config, built once
@@ -62,7 +64,9 @@ class Trainer {
   explicit Trainer(const TrainConfig& cfg);
   ~Trainer();
 
-  // one PPO iteration (collection + learning + curriculum step)
+  // one PPO iteration (collection + learning + curriculum step). Throws std::runtime_error naming
+  // the iteration and the quantity when more than max_blown_up_share of the envs blow up, or when a
+  // loss, the gradient norm or a parameter is not finite after the update
   IterationStats iterate();
   int64_t iteration() const { return ppo_->iteration(); }
 
@@ -91,6 +95,8 @@ class Trainer {
   std::unique_ptr<AbsGaeScores> gae_scores_;      // PLR's per-episode mean |GAE|
   std::vector<std::pair<int, rl::EpisodeRecord>> pending_;  // this rollout's finished episodes, by step
   std::vector<double> episode_gae_, used_dist_;   // scratch: per (t, env) episode |GAE|; c_j in use
+  std::vector<uint8_t> ppo_time_outs_, blown_envs_;  // scratch: time-outs as PPO sees them; envs blown up this iteration
+  std::vector<std::pair<int, int>> masked_;       // this rollout's blown-up (step, env) samples
 };
 
 // everything `herd train` takes
@@ -104,7 +110,8 @@ struct TrainOptions {
   std::string run_dir;        // the run folder to create ("": logs/<experiment>/<timestamp>[_<run_name>])
 };
 
-// the run folder; returns its path
+// the run folder; returns its path. A failure after the folder exists is rethrown naming the folder
+// and its newest checkpoint, which stays.
 std::string train(const TrainOptions& opt);
 
 // a policy for inference on up to num_envs observations, restored from a checkpoint of that config;

@@ -369,3 +369,52 @@ TEST(Locomotion, RandomEpisodeStartsArePartial) {
   EXPECT_EQ(partial, 6);
   EXPECT_GE(whole, 6);
 }
+
+// an env driven beyond kBlowUpSpeed (or to overflow) is terminated, handed reward 0, reset alone and
+// reported with its cause; every other env goes on as in an untouched task, bit for bit
+TEST(Locomotion, ABlownUpEnvIsResetAloneAndTheOthersContinueBitForBit) {
+  rl::LocomotionConfig c;  // noise, pushes, randomization on
+  Tasks src({task(0.0, 2.0)});
+  const int n = 11, fast = 4, huge = 7;
+  rl::Locomotion ref(c, world().model, world().terrain, n, 5, src, 2);
+  rl::Locomotion hit(c, world().model, world().terrain, n, 5, src, 2);
+  ref.reset();
+  hit.reset();
+  hit.set_base_velocity(fast, {1e5, 0.0, 0.0});
+  hit.set_base_velocity(huge, {3e38, 0.0, 0.0});
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<float> a = actions(n, k);
+    ref.step(a.data());
+    hit.step(a.data());
+    for (int e = 0; e < n; ++e) {
+      if (k == 0 && (e == fast || e == huge)) continue;
+      ASSERT_EQ(hit.blown_up()[e], 0) << k << " " << e;
+      if (e == fast || e == huge) continue;
+      for (int i = 0; i < hit.num_obs(); ++i)
+        ASSERT_EQ(hit.observations()[e * hit.num_obs() + i], ref.observations()[e * ref.num_obs() + i]) << k << " " << e;
+      ASSERT_EQ(hit.rewards()[e], ref.rewards()[e]) << k << " " << e;
+      ASSERT_EQ(hit.dones()[e], ref.dones()[e]) << k << " " << e;
+    }
+    if (k > 0) continue;
+    for (const int e : {fast, huge}) {
+      EXPECT_EQ(hit.blown_up()[e], 1) << e;
+      EXPECT_EQ(hit.dones()[e], 1) << e;
+      EXPECT_EQ(hit.time_outs()[e], 0) << e;
+      EXPECT_EQ(hit.rewards()[e], 0.0f) << e;
+      EXPECT_EQ(hit.episode_length(e), 0) << e;  // reset
+      for (int i = 0; i < hit.num_obs(); ++i) EXPECT_TRUE(std::isfinite(hit.observations()[e * hit.num_obs() + i])) << e;
+    }
+    EXPECT_EQ(hit.blow_up_cause(fast).rfind("v[", 0), 0u) << hit.blow_up_cause(fast);
+    const std::string cause = hit.blow_up_cause(huge);
+    EXPECT_TRUE(cause.rfind("q[", 0) == 0 || cause.rfind("v[", 0) == 0) << cause;
+    int records = 0;
+    for (const rl::EpisodeRecord& r : hit.finished()) {
+      ASSERT_TRUE(r.env == fast || r.env == huge) << r.env;
+      EXPECT_TRUE(r.blown_up && r.terminated);
+      for (double x : r.terms) EXPECT_TRUE(std::isfinite(x));
+      EXPECT_TRUE(std::isfinite(r.reward));
+      ++records;
+    }
+    EXPECT_EQ(records, 2);
+  }
+}

@@ -52,4 +52,18 @@ TEST(CmdTrain, ErrorsNameTheKey) {
   EXPECT_NE(r.out.find("exactly one"), std::string::npos) << r.out;
 }
 
+// the blow-up (physics_dt 0.03): training stops at iteration 1 naming the env and the cause,
+// exits non-zero and writes no checkpoint
+TEST(CmdTrain, ABlowUpStopsTrainingWithoutACheckpoint) {
+  const std::string logs = testing::TempDir() + "/herd_cmd_train_blowup";
+  fs::remove_all(logs);
+  const Result r = run("train --task flat env.physics_dt=0.03 --num_envs 64 --max_iterations 3 --quiet "
+                       "ppo.actor_hidden=[32] ppo.critic_hidden=[32] --logs " + logs);
+  EXPECT_NE(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("iteration 1: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("blew up, more than max_blown_up_share = 1%; the first: env "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no checkpoint written"), std::string::npos) << r.out;
+  for (const auto& f : fs::recursive_directory_iterator(logs)) EXPECT_NE(f.path().extension(), ".ckpt") << f.path();
+}
+
 }  // namespace

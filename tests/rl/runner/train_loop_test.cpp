@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -272,3 +273,79 @@ TEST(TrainLoop, StageLogFiles) {
 }
 
 }  // namespace
+
+// a blown-up env is reset alone, its step bootstrapped as a time-out and masked out of PPO's batch
+// (advantage 0, value target its own value), counted; training goes on under the share limit
+TEST(TrainLoop, ABlowUpIsMaskedAndCounted) {
+  rl::TrainConfig cfg = tiny();
+  cfg.max_blown_up_share = 0.5;
+  rl::Trainer tr(cfg);
+  tr.env().set_base_velocity(1, {1e5, 0.0, 0.0});
+  const rl::IterationStats s = tr.iterate();
+  EXPECT_EQ(s.blown_up, 1);
+  EXPECT_EQ(s.first_blow_up.rfind("env 1 at step 0: v[", 0), 0u) << s.first_blow_up;
+  const rl::RolloutStorage<float>& rs = tr.ppo().storage();  // its data stays after the update
+  EXPECT_EQ(rs.time_outs[1], 1.0f);
+  EXPECT_EQ(rs.advantages[1], 0.0f);
+  EXPECT_EQ(rs.returns[1], rs.values[1]);
+  for (int e : {0, 2, 3}) EXPECT_NE(rs.advantages[e], 0.0f) << e;
+  EXPECT_TRUE(std::isfinite(s.ppo.value_loss));
+  EXPECT_EQ(tr.ppo().non_finite(), "");
+  EXPECT_EQ(tr.iterate().blown_up, 0);
+}
+
+namespace {
+
+// the message of what f throws ("" when it returns)
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// more than max_blown_up_share (1%) of the envs blowing up in one iteration stops training, naming
+// the iteration, the share and the first env with its cause
+TEST(TrainLoop, TooManyBlowUpsStopTraining) {
+  rl::Trainer tr(tiny());
+  tr.iterate();
+  tr.env().set_base_velocity(2, {3e38, 0.0, 0.0});
+  const std::string m = message_of([&] { tr.iterate(); });
+  EXPECT_NE(m.find("iteration 2: 1 of 4 envs (25%) blew up, more than max_blown_up_share = 1%"), std::string::npos) << m;
+  EXPECT_NE(m.find("the first: env 2 at step 0: "), std::string::npos) << m;
+}
+
+// a critic gone NaN stops training at the rollout's values, naming the first and the parameter
+TEST(TrainLoop, ANonFiniteValueStopsTraining) {
+  rl::Trainer tr(tiny());
+  tr.iterate();
+  auto& p = tr.ppo().policy();
+  p.params()[p.critic_offset() + 3] = std::nanf("");
+  const std::string m = message_of([&] { tr.iterate(); });
+  EXPECT_NE(m.find("iteration 2: the value of env 0 at step 0 is nan (critic parameter 3 = nan)"), std::string::npos) << m;
+}
+
+// an update that diverges (a learning rate of 1e30) stops training naming the quantities; the save
+// refuses and writes nothing
+TEST(TrainLoop, ANonFiniteUpdateStopsTrainingAndIsNeverSaved) {
+  rl::TrainConfig cfg = tiny();
+  cfg.ppo.schedule = rl::LrSchedule::Fixed;  // the adaptive one would clamp the rate
+  rl::Trainer tr(cfg);
+  tr.iterate();
+  tr.ppo().set_learning_rate(1e30);
+  const std::string m = message_of([&] { tr.iterate(); });
+  EXPECT_NE(m.find("iteration 2: the PPO update is not finite: "), std::string::npos) << m;
+  EXPECT_NE(m.find("loss = "), std::string::npos) << m;
+  EXPECT_NE(m.find(" parameter "), std::string::npos) << m;
+  const std::string ckpt = testing::TempDir() + "/herd_non_finite.ckpt";
+  fs::remove(ckpt);
+  const std::string w = message_of([&] { tr.save(ckpt); });
+  EXPECT_NE(w.find("not written"), std::string::npos) << w;
+  EXPECT_NE(w.find("is not finite"), std::string::npos) << w;
+  EXPECT_FALSE(fs::exists(ckpt));
+  EXPECT_FALSE(fs::exists(ckpt + ".tmp"));
+}
