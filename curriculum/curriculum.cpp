@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "base/finite.h"
 #include "base/format.h"
 #include "base/sections.h"
 
@@ -32,6 +33,9 @@ void read_stats(base::Section& in, TaskStats& stats) {
   r.has_cur = in.get_vector<std::uint8_t>();
   r.has_prev = in.get_vector<std::uint8_t>();
   in.finish();
+  for (const auto& [v, what] : {std::pair{&r.open_sum, "open sum"}, {&r.cur, "current"}, {&r.prev, "previous"}, {&r.ring, "window"}})
+    if (const std::string bad = base::first_non_finite(v->data(), v->size(), what); !bad.empty())
+      in.fail(bad + " is not finite");
   try {
     stats.set_raw(std::move(r));
   } catch (const std::invalid_argument& e) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "base/finite.h"
 #include "base/format.h"
 #include "base/sections.h"
 #include "base/thread_pool.h"
@@ -436,10 +437,24 @@ void Locomotion::load_state(const std::string& blob) {
   base::Section b = r.next("book");
   b.get_array(book.data(), book.size());
   b.finish();
+  for (size_t e = 0; e < book.size(); ++e) {
+    const EnvBook& k = book[e];
+    const std::string env = "env " + std::to_string(e) + " ";
+    std::string bad = base::first_non_finite(k.command, 3, env + "command");
+    if (bad.empty()) bad = base::first_non_finite(k.last_action, 12, env + "last action");
+    if (bad.empty()) bad = base::first_non_finite(k.last_joint_vel, 12, env + "last joint velocity");
+    if (bad.empty()) bad = base::first_non_finite(k.sums, kNumRewardTerms, env + "reward term sum");
+    if (bad.empty()) bad = base::first_non_finite(&k.reward_sum, 1, env + "reward sum");
+    if (bad.empty()) bad = base::first_non_finite(&k.full_weight_sum, 1, env + "full-weight reward sum");
+    if (bad.empty()) bad = base::first_non_finite(k.feet.air.data(), 4, env + "foot air time");
+    if (!bad.empty()) b.fail(bad + " is not finite");
+  }
   for (const EnvBook& e : book) I.source->task_info(e.task);  // throws on a task id the source lacks
   base::Section o = r.next("obs");
   o.get_array(obs.data(), obs.size());
   o.finish();
+  if (const std::string bad = base::first_non_finite(obs.data(), obs.size(), "observation"); !bad.empty())
+    o.fail(bad + " is not finite");
   base::Section p = r.next("physics");
   const std::string physics = p.get_string();
   p.finish();

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/finite.h"
 #include "base/sections.h"
 #include "base/thread_pool.h"
 #include "robot/anymal_d.h"
@@ -287,10 +288,17 @@ void Physics::load_state(std::string_view blob) {
     prm[e] = env.get<sim::Params<float>>();
     out[e] = env.get<EnvOut>();
     env.finish();
-    for (size_t i = 0; i < s.q.size(); ++i)
-      if (!std::isfinite(s.q[i])) env.fail("q[" + std::to_string(i) + "] is not finite");
-    for (size_t i = 0; i < s.v.size(); ++i)
-      if (!std::isfinite(s.v[i])) env.fail("v[" + std::to_string(i) + "] is not finite");
+    const sim::Params<float>& p = prm[e];
+    const float params[4] = {p.mu, p.added_base_mass, p.kp, p.kd};
+    std::string bad = base::first_non_finite(s.q.data(), s.q.size(), "q");
+    if (bad.empty()) bad = base::first_non_finite(s.v.data(), s.v.size(), "v");
+    if (bad.empty()) bad = base::first_non_finite(s.impulse.data(), s.impulse.size(), "contact impulse");
+    if (bad.empty()) bad = base::first_non_finite(params, 4, "parameter (mu, added mass, kp, kd)");
+    if (bad.empty()) bad = base::first_non_finite(out[e].tau, 12, "joint torque");
+    if (bad.empty()) bad = base::first_non_finite(out[e].feet.air.data(), 4, "foot air time");
+    if (bad.empty()) bad = base::first_non_finite(out[e].feet.touchdown_air.data(), 4, "touchdown air time");
+    if (bad.empty()) bad = base::first_non_finite(&out[e].base_force, 1, "base force");
+    if (!bad.empty()) env.fail(bad + " is not finite");
   }
   r.finish();
   I.state = std::move(state);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "base/finite.h"
 #include "base/sections.h"
 
 namespace rl {
@@ -74,6 +75,12 @@ struct Restored {
   std::string user;
 };
 
+// a file whose numbers are not all finite would spread NaN through every run that loads it
+template <class S>
+void require_finite(const base::Section& r, const S* p, size_t n, const std::string& what) {
+  if (const std::string bad = base::first_non_finite(p, n, what); !bad.empty()) r.fail(bad + " is not finite");
+}
+
 template <class S>
 void get_normalizer(base::Section& r, const std::optional<EmpiricalNormalizer<S>>& target, SavedNormalizer<S>& out,
                     const char* which) {
@@ -91,6 +98,8 @@ void get_normalizer(base::Section& r, const std::optional<EmpiricalNormalizer<S>
   out.var.resize(dim);
   r.get_array(out.mean.data(), size_t(dim));
   r.get_array(out.var.data(), size_t(dim));
+  require_finite(r, out.mean.data(), size_t(dim), std::string(which) + " normalizer mean");
+  require_finite(r, out.var.data(), size_t(dim), std::string(which) + " normalizer variance");
   for (Eigen::Index i = 0; i < out.var.size(); ++i)
     if (!(out.var[i] >= S(0))) r.fail(std::string(which) + " variance " + std::to_string(i) + " is negative or NaN");
 }
@@ -114,6 +123,7 @@ void read_values(base::SectionReader& in, const char* name, S* p, Eigen::Index n
   base::Section r = in.next(name);
   r.get_array(p, size_t(n));
   r.finish();
+  require_finite(r, p, size_t(n), "value");
 }
 
 template <class S>
@@ -129,6 +139,8 @@ void read_optimizer(base::SectionReader& in, const Ppo<S>& ppo, Restored<S>& out
   r.get_array(out.m.data(), size_t(n));
   r.get_array(out.v.data(), size_t(n));
   r.finish();
+  require_finite(r, out.m.data(), size_t(n), "first moment");
+  require_finite(r, out.v.data(), size_t(n), "second moment");
 }
 
 template <class S>

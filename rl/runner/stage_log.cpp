@@ -212,6 +212,8 @@ void StageLog::load_state(const std::string& blob) {
   const auto last = read_vector<double>(r, "last_stage", 2);
   r.finish();
   for (const auto* v : {&reward, &vx, &wz, &alive}) check_finite(*v, "stage log: a sum");
+  check_finite(sums, "stage log: a tracker's sum");
+  check_finite(last, "stage log: the last stage's success rate");
   for (size_t t = 0; t < N; ++t)
     if (count[t] < 0 || status[t] < -1 || status[t] > 1)
       throw std::runtime_error(fmt::format("stage log: task {} has count {} and status {}", t, count[t], int(status[t])));

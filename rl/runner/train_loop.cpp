@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "base/finite.h"
 #include "base/format.h"
 #include "base/sections.h"
 #include "curriculum/report.h"
@@ -238,6 +239,9 @@ void Trainer::load(const std::string& path) {
     const std::vector<double> len = ep.get_vector<double>(rew.size());
     ep.finish();
     if (rew.size() > 100) ep.fail(std::to_string(rew.size()) + " episodes, the buffers hold 100");
+    for (const auto& [v, what] : {std::pair{&rew, "episode reward"}, {&len, "episode length"}})
+      if (const std::string bad = base::first_non_finite(v->data(), v->size(), what); !bad.empty())
+        ep.fail(bad + " is not finite");
     env_->load_state(string_of("env"));
     gae_scores_->load_state(string_of("gae_scores"));
     stage_log_->load_state(string_of("stage_log"));

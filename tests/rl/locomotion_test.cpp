@@ -418,3 +418,35 @@ TEST(Locomotion, ABlownUpEnvIsResetAloneAndTheOthersContinueBitForBit) {
     EXPECT_EQ(records, 2);
   }
 }
+
+// a saved state with valid checksums around a NaN is refused naming the section and the entry
+TEST(Locomotion, SavedStateWithANonFiniteNumberIsRefused) {
+  rl::LocomotionConfig c;
+  c.physics = "scalar";
+  Tasks src({task(0.0, 2.0)});
+  rl::Locomotion a(c, world().model, world().terrain, 3, 9, src);
+  a.reset();
+  for (int k = 0; k < 3; ++k) a.step(actions(3, k).data());
+  const std::string blob = a.save_state(), before = a.save_state();
+  const float nan = std::nanf("");
+  // the scalar physics' env 1: q (19 floats), v (18), then the contact impulses
+  const std::string physics = test_support::edit_section(blob, "physics", [&](std::string& p) {
+    const std::string inner = test_support::poke(p.substr(8), "env 1", 4 * (19 + 18), nan);
+    const uint64_t n = inner.size();
+    p = std::string(reinterpret_cast<const char*>(&n), 8) + inner;
+  });
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {test_support::poke(blob, "obs", 4 * 5, nan), "section 'obs': observation 5 = nan is not finite"},
+      // an env record: three ints, then (8-byte aligned) the command's doubles
+      {test_support::poke(blob, "book", 16 + 8, std::nan("")), "section 'book': env 0 command 1 = nan is not finite"},
+      {physics, "section 'env 1': contact impulse 0 = nan is not finite"}};
+  for (const auto& [bytes, why] : refused) {
+    try {
+      a.load_state(bytes);
+      ADD_FAILURE() << why;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(a.save_state(), before);
+}

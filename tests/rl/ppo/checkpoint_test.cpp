@@ -5,11 +5,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "tests/support/sections_edit.h"
 
 namespace {
 
@@ -152,6 +157,46 @@ TEST(Checkpoint, EveryCorruptedSectionIsNamed) {
   write(f, bad);
   rl::Ppo<float> b(config(), kEnvs, kObs, kCritic, kAct);
   EXPECT_NE(load_error(f, b).find("section 'header'"), std::string::npos);
+}
+
+// valid checksums around a NaN or an infinity: refused naming the section and the entry, the PPO untouched
+TEST(Checkpoint, NonFiniteNumbersAreRefused) {
+  TempDir dir;
+  const std::string f = dir.file("n.ckpt");
+  rl::Ppo<float> a(config(), kEnvs, kObs, kCritic, kAct);
+  rl::Rng rng(3);
+  a.init(rng);
+  train(a, rng);
+  rl::save_checkpoint(f, a);
+  const std::string good = read(f);
+  const float nan = std::nanf(""), inf = INFINITY;
+  const size_t moments = size_t(a.optimizer().size());
+  // (section, byte offset of a float in its payload, value, what the error names)
+  const std::vector<std::tuple<std::string, size_t, float, std::string>> cases = {
+      {"actor", 0, nan, "section 'actor': value 0 = nan is not finite"},
+      {"critic", 4 * 3, inf, "section 'critic': value 3 = inf is not finite"},
+      {"std", 4, nan, "section 'std': value 1 = nan is not finite"},
+      {"optimizer", 16, nan, "section 'optimizer': first moment 0 = nan is not finite"},
+      {"optimizer", 16 + 4 * moments + 8, -inf, "section 'optimizer': second moment 2 = -inf is not finite"},
+      {"normalizer", 1 + 4 + 8 + 4, nan, "section 'normalizer': observation normalizer mean 1 = nan is not finite"}};
+  for (const auto& [section, at, value, what] : cases) {
+    write(f, test_support::poke(good, section, at, value));
+    rl::Ppo<float> b(config(), kEnvs, kObs, kCritic, kAct);
+    const std::vector<float> before = params(b);
+    const std::string err = load_error(f, b);
+    EXPECT_NE(err.find(what), std::string::npos) << what << ": " << err;
+    EXPECT_EQ(params(b), before);
+  }
+  // and a non-finite state is never written: the file there stays
+  write(f, good);
+  a.policy().params()[a.policy().critic_offset() + 2] = nan;
+  try {
+    rl::save_checkpoint(f, a);
+    ADD_FAILURE() << "a NaN parameter was saved";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not written: critic parameter 2 = nan is not finite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read(f), good);
 }
 
 TEST(Checkpoint, TruncatedFilesAreErrors) {

@@ -13,6 +13,7 @@
 
 #include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
+#include "tests/support/sections_edit.h"
 
 namespace fs = std::filesystem;
 
@@ -348,4 +349,27 @@ TEST(TrainLoop, ANonFiniteUpdateStopsTrainingAndIsNeverSaved) {
   EXPECT_NE(w.find("is not finite"), std::string::npos) << w;
   EXPECT_FALSE(fs::exists(ckpt));
   EXPECT_FALSE(fs::exists(ckpt + ".tmp"));
+}
+
+// the case 2: a checkpoint with valid checksums but a NaN actor weight, or a NaN in the
+// trainer's own state, is refused naming the file and the section
+TEST(TrainLoop, ACheckpointWithANonFiniteNumberIsRefused) {
+  const std::string ckpt = testing::TempDir() + "/herd_nan.ckpt";
+  rl::Trainer a(tiny());
+  for (int i = 0; i < 2; ++i) a.iterate();
+  a.save(ckpt);
+  std::ifstream in(ckpt, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string actor = test_support::poke(good, "actor", 4 * 7, std::nanf(""));
+  // the user section is the trainer's blob; its "episodes" hold a count, then the rewards
+  const std::string episodes = test_support::edit_section(
+      good, "user", [](std::string& p) { p = test_support::poke(p, "episodes", 8, std::nan("")); });
+  for (const auto& [bytes, why] : {std::pair{actor, "section 'actor': value 7 = nan is not finite"},
+                                   {episodes, "section 'episodes': episode reward 0 = nan is not finite"}}) {
+    std::ofstream(ckpt, std::ios::binary | std::ios::trunc) << bytes;
+    rl::Trainer b(tiny());
+    const std::string m = message_of([&] { b.load(ckpt); });
+    EXPECT_NE(m.find(ckpt), std::string::npos) << m;
+    EXPECT_NE(m.find(why), std::string::npos) << m;
+  }
 }
