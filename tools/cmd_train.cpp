@@ -1,6 +1,12 @@
 // herd train: PPO on the locomotion task, as legged_gym's train.py (flag names kept).
 //   herd train --task flat [--num_envs N] [--max_iterations K] [--seed S]
 //              [--resume --load_run R --checkpoint C] [key.path=value ...]
+// SIGINT / SIGTERM: a checkpoint at the end of the iteration, then exit 128 + the signal; a second: exit at once
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -20,6 +26,28 @@ struct Options {
   std::vector<std::string> overrides;
 };
 
+// the first SIGINT / SIGTERM: training saves at the end of the iteration; a second exits at once
+std::atomic<int> g_stop{0};
+
+void on_signal(int sig) {
+  if (g_stop.exchange(sig) != 0) {
+    const char msg[] = "herd train: second signal: exiting at once, nothing saved for this iteration\n";
+    [[maybe_unused]] const ssize_t n = ::write(2, msg, sizeof msg - 1);
+    ::_exit(128 + sig);
+  }
+  const char msg[] = "herd train: signal received: saving a checkpoint at the end of this iteration (again: exit at once)\n";
+  [[maybe_unused]] const ssize_t n = ::write(2, msg, sizeof msg - 1);
+}
+
+void catch_stop_signals() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 void run(const Options& o) {
   if (o.task.empty() == o.config.empty()) throw std::invalid_argument("give exactly one of --task NAME or --config FILE");
   std::vector<std::string> ov = o.overrides;
@@ -38,8 +66,17 @@ void run(const Options& o) {
   opt.out = o.quiet ? nullptr : &std::cout;
   if (!o.resume && (!o.load_run.empty() || o.checkpoint >= 0))
     throw std::invalid_argument("--load_run and --checkpoint need --resume");
-  const std::string dir = rl::train(opt);
-  std::cout << "run folder: " << dir << "\n";
+  opt.stop = &g_stop;
+  catch_stop_signals();
+  try {
+    const std::string dir = rl::train(opt);
+    std::cout << "run folder: " << dir << "\n";
+  } catch (const rl::TrainingInterrupted& e) {
+    // exit status 128 + the signal, as a shell reports a process the signal ended
+    std::cout.flush();
+    std::cerr << "herd train: " << e.what() << "\n";
+    throw CLI::RuntimeError(128 + e.stop);
+  }
 }
 
 const bool registered = tools::register_command("train", "train a locomotion policy with PPO (legged_gym's flags)", [](CLI::App& sub) {

@@ -375,7 +375,12 @@ std::string train(const TrainOptions& opt) {
   std::string resume_from;
   if (opt.resume) resume_from = find_checkpoint(find_run(opt.logs_root, cfg.experiment_name, opt.load_run), opt.checkpoint);
   Trainer tr(cfg);
-  if (opt.resume) tr.load(resume_from);
+  if (opt.resume) {
+    tr.load(resume_from);
+    if (opt.out)
+      *opt.out << "resuming from " << resume_from << ": " << tr.iteration() << " iterations done, continuing at iteration "
+               << tr.iteration() + 1 << "\n";
+  }
   const fs::path dir = create_run_folder(opt);
   tr.stage_log().open(dir.string());
   write_run_config(dir.string(), cfg, resume_from);
@@ -403,8 +408,16 @@ std::string train(const TrainOptions& opt) {
                    << fmt::format("{:.3f}", s.success_rate) << "\n";
       }
       if (s.iteration % cfg.save_interval == 0 || s.iteration == last) save(s.iteration);
+      if (opt.stop && opt.stop->load() != 0) {
+        if (saved != (dir / checkpoint_name(s.iteration)).string()) save(s.iteration);
+        throw TrainingInterrupted(fmt::format("stopped after iteration {}: checkpoint {} written; --resume continues "
+                                              "from it at iteration {}", s.iteration, saved, s.iteration + 1),
+                                  opt.stop->load(), saved);
+      }
     }
     if (cfg.max_iterations == 0) save(tr.iteration());
+  } catch (const TrainingInterrupted&) {
+    throw;
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{} (run folder {}: {})", e.what(), dir.string(),
                                          saved.empty() ? "no checkpoint written" : "its newest checkpoint " + saved + " is kept"));

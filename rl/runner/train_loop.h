@@ -8,12 +8,14 @@
 // A checkpoint is the PPO checkpoint (rl/ppo/checkpoint.h) whose user blob holds the PPO RNG, the
 // curriculum state and the whole env state, so a resume continues exactly.
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -108,6 +110,17 @@ struct TrainOptions {
   int checkpoint = -1;        // -1: the latest model_<it>.ckpt
   std::ostream* out = nullptr;  // console (nullptr: none)
   std::string run_dir;        // the run folder to create ("": logs/<experiment>/<timestamp>[_<run_name>])
+  // set to non-zero (a signal number, from a handler): save at the end of the current iteration and
+  // throw TrainingInterrupted
+  const std::atomic<int>* stop = nullptr;
+};
+
+// train() stopped by TrainOptions::stop after saving `checkpoint`
+struct TrainingInterrupted : std::runtime_error {
+  TrainingInterrupted(const std::string& what, int stop, std::string checkpoint)
+      : std::runtime_error(what), stop(stop), checkpoint(std::move(checkpoint)) {}
+  int stop;                // the value of TrainOptions::stop
+  std::string checkpoint;  // the checkpoint written at the stop
 };
 
 // the run folder; returns its path. A failure after the folder exists is rethrown naming the folder

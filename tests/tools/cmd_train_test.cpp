@@ -1,11 +1,20 @@
 // herd train end to end (popen): the flat task with 64 envs for 2 iterations, and its errors.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tests/support/herd_run.h"
 
@@ -64,6 +73,100 @@ TEST(CmdTrain, ABlowUpStopsTrainingWithoutACheckpoint) {
   EXPECT_NE(r.out.find("blew up, more than max_blown_up_share = 1%; the first: env "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("no checkpoint written"), std::string::npos) << r.out;
   for (const auto& f : fs::recursive_directory_iterator(logs)) EXPECT_NE(f.path().extension(), ".ckpt") << f.path();
+}
+
+// herd in the background, its stdout and stderr into out_file; its pid
+pid_t spawn_herd(const std::string& args, const std::string& out_file) {
+  const char* bin = std::getenv("HERD_BIN");
+  EXPECT_NE(bin, nullptr) << "HERD_BIN is not set";
+  const std::string cmd = "exec '" + std::string(bin ? bin : "false") + "' " + args + " > '" + out_file + "' 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// the exit status of pid, -1 when a signal ended it
+int exit_status(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string text_of(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// the one run folder under logs/flat once its metrics have a row (waits up to 300 s; "" then)
+fs::path wait_for_first_iteration(const std::string& logs) {
+  for (int k = 0; k < 3000; ++k) {
+    if (fs::is_directory(fs::path(logs) / "flat"))
+      for (const auto& d : fs::directory_iterator(fs::path(logs) / "flat")) {
+        const std::string m = text_of(d.path() / "metrics.csv");
+        if (std::count(m.begin(), m.end(), '\n') >= 2) return d.path();
+      }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return {};
+}
+
+const char* kLongRun =
+    "train --task flat --num_envs 16 --max_iterations 100000 --quiet num_threads=1 save_interval=100000 "
+    "ppo.num_steps_per_env=8 ppo.actor_hidden=[16] ppo.critic_hidden=[16] --logs ";
+
+// SIGINT: a checkpoint at the end of the current iteration, exit 130 naming it, metrics and
+// checkpoint agree; --resume then says which iteration it continues at
+TEST(CmdTrain, ASignalSavesAtTheEndOfTheIterationAndResumeContinues) {
+  const std::string logs = testing::TempDir() + "/herd_cmd_train_signal", out = logs + ".out";
+  fs::remove_all(logs);
+  const pid_t pid = spawn_herd(kLongRun + logs, out);
+  const fs::path dir = wait_for_first_iteration(logs);
+  if (dir.empty()) kill(pid, SIGKILL), exit_status(pid);
+  ASSERT_FALSE(dir.empty()) << text_of(out);
+  kill(pid, SIGINT);
+  EXPECT_EQ(exit_status(pid), 130) << text_of(out);
+  const std::string said = text_of(out);
+  EXPECT_NE(said.find("signal received: saving a checkpoint at the end of this iteration"), std::string::npos) << said;
+  std::vector<fs::path> ckpts;
+  for (const auto& f : fs::directory_iterator(dir))
+    if (f.path().extension() == ".ckpt") ckpts.push_back(f.path());
+  ASSERT_EQ(ckpts.size(), 1u) << said;
+  const std::string name = ckpts[0].filename().string();
+  const int k = std::stoi(name.substr(6, name.size() - 11));  // model_<k>.ckpt
+  EXPECT_NE(said.find("stopped after iteration " + std::to_string(k) + ": checkpoint " + ckpts[0].string() + " written"),
+            std::string::npos) << said;
+  const std::string m = text_of(dir / "metrics.csv");
+  EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), k + 1) << "one metrics row per saved iteration";
+  const Result r = run(std::string("train --task flat --num_envs 16 --max_iterations 1 num_threads=1 "
+                                   "ppo.num_steps_per_env=8 ppo.actor_hidden=[16] ppo.critic_hidden=[16] --resume --logs ") + logs);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("resuming from " + ckpts[0].string() + ": " + std::to_string(k) +
+                       " iterations done, continuing at iteration " + std::to_string(k + 1)), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Learning iteration " + std::to_string(k + 1)), std::string::npos) << r.out;
+}
+
+// a second signal exits at once, without waiting for the iteration or writing a checkpoint
+TEST(CmdTrain, ASecondSignalExitsAtOnce) {
+  const std::string logs = testing::TempDir() + "/herd_cmd_train_signal2", out = logs + ".out";
+  fs::remove_all(logs);
+  const pid_t pid = spawn_herd(kLongRun + logs, out);
+  const fs::path dir = wait_for_first_iteration(logs);
+  if (dir.empty()) kill(pid, SIGKILL), exit_status(pid);
+  ASSERT_FALSE(dir.empty()) << text_of(out);
+  // stopped, both signals arrive together: the iteration cannot end between them
+  kill(pid, SIGSTOP);
+  kill(pid, SIGINT);
+  kill(pid, SIGTERM);
+  kill(pid, SIGCONT);
+  const int status = exit_status(pid);
+  EXPECT_TRUE(status == 128 + SIGINT || status == 128 + SIGTERM) << status << "\n" << text_of(out);
+  EXPECT_NE(text_of(out).find("second signal: exiting at once"), std::string::npos) << text_of(out);
+  for (const auto& f : fs::directory_iterator(dir)) EXPECT_NE(f.path().extension(), ".ckpt") << f.path();
 }
 
 }  // namespace
