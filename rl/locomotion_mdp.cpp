@@ -31,6 +31,8 @@ void validate(const LocomotionConfig& c) {
   require(std::isfinite(c.episode_length_s) && c.episode_length_s > 0, "episode_length_s", c.episode_length_s, "must be > 0");
   require(std::isfinite(c.physics_dt) && c.physics_dt > 0, "physics_dt", c.physics_dt, "must be > 0");
   require(c.decimation >= 1, "decimation", c.decimation, "must be >= 1");
+  require(c.episode_length_s / (c.physics_dt * c.decimation) <= 1e8, "episode_length_s", c.episode_length_s,
+          "must be at most 1e8 policy steps (of physics_dt x decimation), so the step count fits an int");
   require(std::isfinite(c.action_scale) && c.action_scale > 0, "action_scale", c.action_scale, "must be > 0");
   require(std::isfinite(c.kp) && c.kp >= 0, "kp", c.kp, "must be >= 0");
   require(std::isfinite(c.kd) && c.kd >= 0, "kd", c.kd, "must be >= 0");

@@ -80,7 +80,8 @@ std::string owner(const std::vector<XmlElement>& els, int i) {
   return els[i].tag + " '" + (n ? *n : std::string()) + "'";
 }
 
-// NaN or Inf in any numeric attribute, found before urdfdom so the message can name the element
+// a word that is not a number, NaN or Inf in any numeric attribute, found before urdfdom (which
+// reads "abc" as 0) so the message can name the element
 void check_numbers(const std::vector<XmlElement>& els, const std::string& src) {
   static const std::set<std::string> numeric_tags = {"origin", "mass", "inertia", "box", "cylinder",
                                                      "sphere", "axis", "limit", "dynamics", "mesh",
@@ -95,7 +96,11 @@ void check_numbers(const std::vector<XmlElement>& els, const std::string& src) {
       while (tokens >> tok) {
         char* end = nullptr;
         double v = std::strtod(tok.c_str(), &end);
-        if (end != tok.c_str() && *end == '\0' && !std::isfinite(v))
+        if (end == tok.c_str() || *end != '\0')
+          throw UrdfError(src + ":" + std::to_string(e.line) + ": <" + e.tag + "> of " +
+                          owner(els, static_cast<int>(i)) + ": " + aname + "=\"" + value + "\": '" + tok +
+                          "' is not a number");
+        if (!std::isfinite(v))
           throw UrdfError(src + ":" + std::to_string(e.line) + ": <" + e.tag + "> of " +
                           owner(els, static_cast<int>(i)) + ": " + aname + "=\"" + value +
                           "\" is not a finite number");
@@ -194,6 +199,12 @@ Parsed parse(const std::string& xml, const std::string& src) {
   std::vector<XmlElement> els;
   std::string scan_error;
   const bool scanned = scan_xml(xml, els, scan_error);
+  // tinyxml recurses once per level: a deep file is refused before urdfdom sees it (a URDF needs 5)
+  constexpr int kMaxDepth = 100;
+  for (const XmlElement& e : els)
+    if (e.depth > kMaxDepth)
+      throw UrdfError(src + ":" + std::to_string(e.line) + ": <" + e.tag + "> nested " + std::to_string(e.depth) +
+                      " levels deep, more than " + std::to_string(kMaxDepth));
   if (scanned) {
     check_numbers(els, src);
     p.scan = scan_structure(els);

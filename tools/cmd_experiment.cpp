@@ -2,6 +2,7 @@
 // every run evaluated, then the paper's figures (rl/runner/experiment.h, tools/plot_experiment.py).
 //   herd experiment --task exp_a_flat --methods lp,alp,plr,lrpc,sc,uniform --seeds 3
 //                   [--max_iterations K --num_envs N --name NAME --dir FOLDER ...] [key.path=value ...]
+#include <climits>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -67,12 +68,16 @@ const bool registered = tools::register_command(
       sub.add_option("--task", o->task, "named task config (rl/tasks/<name>.yaml), e.g. exp_a_flat");
       sub.add_option("--config", o->config, "a YAML config file of your own");
       sub.add_option("--methods", o->methods, "curriculum methods, comma-separated")->capture_default_str();
-      sub.add_option("--seeds", o->seeds, "seeds 1..N per method")->capture_default_str();
+      sub.add_option("--seeds", o->seeds, "seeds 1..N per method")->capture_default_str()->check(CLI::Range(1, INT_MAX));
       sub.add_option("--seed_list", o->seed_list, "explicit seeds, comma-separated (instead of --seeds)");
-      sub.add_option("--num_envs", o->num_envs, "parallel envs of every run");
-      sub.add_option("--max_iterations", o->max_iterations, "PPO iterations of every run");
-      sub.add_option("--eval_episodes", o->eval_episodes, "eval episodes per task")->capture_default_str();
-      sub.add_option("--eval_num_envs", o->eval_num_envs, "envs stepped at once in eval (0: all)")->capture_default_str();
+      sub.add_option("--num_envs", o->num_envs, "parallel envs of every run")->check(CLI::Range(1, INT_MAX));
+      sub.add_option("--max_iterations", o->max_iterations, "PPO iterations of every run")->check(CLI::Range(0, INT_MAX));
+      sub.add_option("--eval_episodes", o->eval_episodes, "eval episodes per task")
+          ->capture_default_str()
+          ->check(CLI::Range(1, INT_MAX));
+      sub.add_option("--eval_num_envs", o->eval_num_envs, "envs stepped at once in eval (0: all)")
+          ->capture_default_str()
+          ->check(CLI::Range(0, INT_MAX));
       sub.add_option("--logs", o->logs, "root of the run folders")->capture_default_str();
       sub.add_option("--name", o->name, "experiment folder name under logs/<experiment>/ (default: a timestamp)");
       sub.add_option("--dir", o->dir, "continue an existing experiment folder (finished runs are kept)");

@@ -2,6 +2,7 @@
 // simulated time (legged_gym's play.py, without a viewer). Observation noise and pushes are off.
 //   herd play --load_run R [--checkpoint C] --command vx,vy,wz [--seconds 10] [--num_envs 16]
 #include <array>
+#include <climits>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -57,12 +58,14 @@ void run(const Options& o) {
 const bool registered = tools::register_command("play", "run a trained policy on a fixed command, tracking statistics per second", [](CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--load_run", o->load_run, "run folder under logs/<experiment>/ (default: the newest)");
-  sub.add_option("--checkpoint", o->checkpoint, "iteration of model_<it>.ckpt (default: the newest)");
+  sub.add_option("--checkpoint", o->checkpoint, "iteration of model_<it>.ckpt (default: the newest)")->check(CLI::Range(0, INT_MAX));
   sub.add_option("--command", o->command, "vx,vy,wz: the velocity command (m/s, m/s, rad/s)")->required();
   sub.add_option("--experiment", o->experiment, "experiment folder under the logs")->capture_default_str();
   sub.add_option("--logs", o->logs, "root of the run folders")->capture_default_str();
   sub.add_option("--seconds", o->seconds, "simulated seconds")->capture_default_str();
-  sub.add_option("--num_envs", o->num_envs, "envs run side by side (statistics are their means)")->capture_default_str();
+  sub.add_option("--num_envs", o->num_envs, "envs run side by side (statistics are their means)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, INT_MAX));
   sub.add_option("--seed", o->seed, "seed of spawns")->capture_default_str();
   sub.callback([o] { run(*o); });
 });

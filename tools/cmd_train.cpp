@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <climits>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
@@ -83,13 +84,14 @@ const bool registered = tools::register_command("train", "train a locomotion pol
   auto o = std::make_shared<Options>();
   sub.add_option("--task", o->task, "named task config (rl/tasks/<name>.yaml)");
   sub.add_option("--config", o->config, "a YAML config file of your own");
-  sub.add_option("--num_envs", o->num_envs, "number of parallel envs");
-  sub.add_option("--max_iterations", o->max_iterations, "PPO iterations to run");
-  sub.add_option("--seed", o->seed, "random seed");
+  sub.add_option("--num_envs", o->num_envs, "number of parallel envs")->check(CLI::Range(1, INT_MAX));
+  sub.add_option("--max_iterations", o->max_iterations, "PPO iterations to run")->check(CLI::Range(0, INT_MAX));
+  sub.add_option("--seed", o->seed, "random seed")->check(CLI::Range(0LL, LLONG_MAX));
   sub.add_option("--run_name", o->run_name, "suffix of the run folder");
   sub.add_flag("--resume", o->resume, "resume from a checkpoint (a new run folder, the iteration counter continues)");
   sub.add_option("--load_run", o->load_run, "run folder under logs/<experiment>/ to resume (default: the newest)");
-  sub.add_option("--checkpoint", o->checkpoint, "iteration of model_<it>.ckpt to resume (default: the newest)");
+  sub.add_option("--checkpoint", o->checkpoint, "iteration of model_<it>.ckpt to resume (default: the newest)")
+      ->check(CLI::Range(0, INT_MAX));
   sub.add_option("--logs", o->logs, "root of the run folders")->capture_default_str();
   sub.add_flag("--quiet", o->quiet, "no per-iteration console output");
   sub.add_option("overrides", o->overrides, "config overrides key.path=value");

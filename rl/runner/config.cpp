@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "base/format.h"
@@ -353,6 +356,22 @@ class Writer {
   YAML::Emitter& e_;
 };
 
+// a key given twice in one map is an error (YAML keeps the first silently); at most kMaxNodes nodes
+// are walked, so aliases cannot make the walk explode
+void check_duplicate_keys(const YAML::Node& n, const std::string& path, const std::string& source, long& budget) {
+  constexpr long kMaxNodes = 100000;
+  if (--budget < 0) throw std::invalid_argument(source + ": more than " + std::to_string(kMaxNodes) + " YAML nodes");
+  if (n.IsSequence())
+    for (const YAML::Node& e : n) check_duplicate_keys(e, path, source, budget);
+  if (!n.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : n) {
+    const std::string k = scalar_text(kv.first), p = path.empty() ? k : path + "." + k;
+    if (!seen.insert(k).second) throw std::invalid_argument(source + ": key '" + p + "' appears twice");
+    check_duplicate_keys(kv.second, p, source, budget);
+  }
+}
+
 // "a.b.c=value" -> the node at a.b.c set to YAML::Load(value) (maps created on the way)
 std::string apply_override(YAML::Node& root, const std::string& ov) {
   const size_t eq = ov.find('=');
@@ -397,6 +416,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw std::invalid_argument(source + ": the config must be a map of keys");
+  long budget = 100000;
+  check_duplicate_keys(root, "", source, budget);
   std::set<std::string> keys;
   for (const auto& ov : overrides) keys.insert(apply_override(root, ov));
   TrainConfig c;
@@ -408,6 +429,16 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
 }
 
 TrainConfig load_train_config(const std::string& file, const std::vector<std::string>& overrides) {
+  // a directory reads as nothing and a device (/dev/zero) without end: refuse both before reading
+  constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(file, ec);
+  if (std::filesystem::is_directory(st)) throw std::invalid_argument("config file " + file + ": is a directory");
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw std::invalid_argument("config file " + file + ": not a regular file");
+  if (std::filesystem::exists(st) && std::filesystem::file_size(file, ec) > kMaxConfigBytes)
+    throw std::invalid_argument("config file " + file + ": " + std::to_string(std::filesystem::file_size(file, ec)) +
+                                " bytes, more than a config's 1 MiB");
   std::ifstream in(file);
   if (!in) throw std::invalid_argument("cannot read config file " + file);
   std::stringstream ss;
@@ -435,13 +466,33 @@ void validate(const TrainConfig& c) {
   req(c.max_iterations >= 0, "max_iterations", std::to_string(c.max_iterations), "must be >= 0");
   req(c.save_interval >= 1, "save_interval", std::to_string(c.save_interval), "must be >= 1");
   req(c.num_threads >= 1, "num_threads", std::to_string(c.num_threads), "must be >= 1");
+  // more threads than 4 per core only add contention (and 1e5 of them exhaust the machine)
+  const int cores = std::max(1u, std::thread::hardware_concurrency()), max_threads = 4 * cores;
+  const std::string per_core = "must be <= 4 x this machine's " + std::to_string(cores) + " cores (" + std::to_string(max_threads) + ")";
+  req(c.num_threads <= max_threads, "num_threads", std::to_string(c.num_threads), per_core.c_str());
+  req(c.ppo.num_threads <= max_threads, "ppo.num_threads", std::to_string(c.ppo.num_threads), per_core.c_str());
+  // stated limits, checked before the networks and storage are allocated
+  constexpr int kMaxWidth = 8192, kMaxLayers = 16, kMaxCells = 100000, kMaxTasks = 1000000;
+  for (const auto& [name, widths] : {std::pair{"ppo.actor_hidden", &c.ppo.actor_hidden}, {"ppo.critic_hidden", &c.ppo.critic_hidden}}) {
+    req(widths->size() <= size_t(kMaxLayers), name, std::to_string(widths->size()) + " layers", "must have at most 16 layers");
+    for (size_t i = 0; i < widths->size(); ++i)
+      req((*widths)[i] <= kMaxWidth, std::string(name) + "[" + std::to_string(i) + "]", std::to_string((*widths)[i]),
+          "must be <= 8192");
+  }
+  req(int64_t(c.num_envs) * std::max(1, c.ppo.num_steps_per_env) <= INT_MAX, "num_envs", std::to_string(c.num_envs),
+      "times ppo.num_steps_per_env must fit an int");
+  int64_t tasks = 1;
   req(c.max_blown_up_share >= 0 && c.max_blown_up_share <= 1, "max_blown_up_share", base::num(c.max_blown_up_share),
       "must be in [0, 1]");
   for (const auto& [name, a] : {std::pair{"vx", c.tasks.vx}, {"vy", c.tasks.vy}, {"wz", c.tasks.wz}}) {
     req(std::isfinite(a.lo) && a.lo >= 0, std::string("tasks.") + name + ".lo", std::to_string(a.lo), "must be >= 0 (a |command| range)");
     req(std::isfinite(a.hi) && a.hi >= a.lo, std::string("tasks.") + name + ".hi", std::to_string(a.hi), "must be >= lo");
-    req(a.cells >= 1, std::string("tasks.") + name + ".cells", std::to_string(a.cells), "must be >= 1");
+    req(a.cells >= 1 && a.cells <= kMaxCells, std::string("tasks.") + name + ".cells", std::to_string(a.cells),
+        "must be in 1..100000");
+    tasks *= a.cells;
   }
+  req(tasks * int64_t(std::max<size_t>(1, c.tasks.terrain.size())) <= kMaxTasks, "tasks.*.cells",
+      std::to_string(tasks) + " cells", "the task space may have at most 1000000 tasks");
   req(!c.tasks.terrain.empty(), "tasks.terrain", "[]", "needs at least one terrain type");
   for (const auto& t : c.tasks.terrain) {
     try {

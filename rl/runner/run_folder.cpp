@@ -43,9 +43,17 @@ std::string find_run(const std::string& logs_root, const std::string& experiment
   }
   if (!fs::is_directory(exp)) throw std::invalid_argument("no runs under " + exp.string());
   std::vector<std::string> runs;
-  for (const auto& d : fs::directory_iterator(exp))
-    if (d.is_directory()) runs.push_back(d.path().filename().string());
-  if (runs.empty()) throw std::invalid_argument("no runs under " + exp.string());
+  int without = 0;  // run folders without a checkpoint
+  for (const auto& d : fs::directory_iterator(exp)) {
+    if (!d.is_directory()) continue;
+    bool has = false;
+    for (const auto& f : fs::directory_iterator(d.path())) has = has || checkpoint_iteration(f.path().filename().string());
+    if (has) runs.push_back(d.path().filename().string());
+    else ++without;
+  }
+  if (runs.empty())
+    throw std::invalid_argument("no run with a model_<iteration>.ckpt under " + exp.string() + " (" +
+                                std::to_string(without) + " run folders without one)");
   std::sort(runs.begin(), runs.end());  // timestamps sort in time order
   return (exp / runs.back()).string();
 }

@@ -16,7 +16,8 @@ std::string timestamp();
 std::string checkpoint_name(int64_t iteration);
 std::optional<long> checkpoint_iteration(const std::string& file_name);
 
-// logs/<experiment>/<run>/: the folder of load_run ("" or "-1": the newest), and its checkpoint file
+// logs/<experiment>/<run>/: the folder of load_run ("" or "-1": the newest that holds a checkpoint,
+// so a run that failed before its first one does not shadow the good runs), and its checkpoint file
 // (checkpoint -1: the highest iteration); throw naming what is missing
 std::string find_run(const std::string& logs_root, const std::string& experiment, const std::string& load_run);
 std::string find_checkpoint(const std::string& run_dir, int checkpoint);

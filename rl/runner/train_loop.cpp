@@ -51,6 +51,36 @@ std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs
 
 namespace {
 
+// MemAvailable of /proc/meminfo in bytes (nullopt where it cannot be read)
+std::optional<double> available_memory() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;) {
+    double kb = 0;
+    in >> kb;
+    if (key == "MemAvailable:") return kb * 1024.0;
+    in.ignore(1 << 10, '\n');
+  }
+  return std::nullopt;
+}
+
+// num_envs x an estimate of the bytes per env against the memory available, before anything large
+// is allocated: PPO's storage and minibatch from the config, 40 KiB for the env (measured: `--task
+// flat` at 0 iterations held 48.8 KB more per env from 256 to 8448 envs, 9 KB of it PPO's storage)
+void check_memory(const TrainConfig& c) {
+  const double nobs = rl::num_observations(c.env), na = rl::kNumActions, T = c.ppo.num_steps_per_env;
+  double hidden = 0;
+  for (int w : c.ppo.actor_hidden) hidden += w;
+  for (int w : c.ppo.critic_hidden) hidden += w;
+  const double copies = c.ppo.symmetry.use_data_augmentation ? 2 : 1;
+  const double per_env = 40 * 1024.0 + 4 * T * (nobs + 3 * na + 7) +
+                         4 * copies * std::ceil(T / c.ppo.num_mini_batches) * (nobs + 3 * na + 5 + 3 * hidden);
+  const std::optional<double> avail = available_memory();
+  if (avail && per_env * c.num_envs > *avail)
+    throw std::invalid_argument(fmt::format(
+        "config key 'num_envs' = {}: needs about {} MB ({} KB per env), more than the {} MB available (MemAvailable)",
+        c.num_envs, std::llround(per_env * c.num_envs / 1e6), std::llround(per_env / 1e3), std::llround(*avail / 1e6)));
+}
+
 // a non-finite value or return (a diverged critic) stops training before anything learns from it
 void check_values(int64_t it, const rl::Ppo<float>& ppo) {
   const rl::RolloutStorage<float>& rs = ppo.storage();
@@ -81,6 +111,7 @@ void check_update(int64_t it, const rl::PpoStats& s, const rl::Ppo<float>& ppo) 
 
 Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {
   validate(cfg_);
+  check_memory(cfg_);
   curriculum::CurriculumConfig cc = cfg_.curriculum;
   cc.seed = cfg_.seed * 1000003ULL + cfg_.curriculum.seed;  // --seed moves the task draws too
   cur_ = std::make_unique<curriculum::Curriculum>(curriculum::TaskSpace(task_space_config(cfg_.tasks)), cc);

@@ -371,6 +371,25 @@ TEST(UrdfErrors, NanAndInfInNumbers) {
   EXPECT_NE(e.find("upper=\"1e999\""), std::string::npos) << e;
 }
 
+// urdfdom reads mass value="abc" as 0 kg: the scan names the attribute and the word
+TEST(UrdfErrors, AWordThatIsNotANumber) {
+  const std::string e = error_of(one_link("\n<inertial><mass value=\"abc\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+                                          "iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>"));
+  EXPECT_NE(e.find("bad.urdf:2: <mass> of link 'base': value=\"abc\": 'abc' is not a number"), std::string::npos) << e;
+}
+
+// 50,000 nested elements overflow tinyxml's recursion: refused by the linear scan first
+TEST(UrdfErrors, DeepNestingIsRefusedBeforeParsing) {
+  std::string deep;
+  for (int i = 0; i < 50000; ++i) deep += "<a>";
+  for (int i = 0; i < 50000; ++i) deep += "</a>";
+  const std::string e = error_of(one_link("", deep));
+  EXPECT_NE(e.find("bad.urdf:1: <a> nested 101 levels deep, more than 100"), std::string::npos) << e;
+  // and so is the same without its closing tags
+  const std::string open = error_of(one_link("", deep.substr(0, 3 * 50000)));
+  EXPECT_NE(open.find("nested 101 levels deep"), std::string::npos) << open;
+}
+
 TEST(UrdfErrors, MimicJoint) {
   std::string in = inertial(1, "0 0 0", 0.1, 0.1, 0.1);
   std::string e = error_of(one_link(in, "<link name=\"b\">" + in + "</link><link name=\"c\">" + in +

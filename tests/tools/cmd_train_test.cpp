@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "tests/support/herd_run.h"
@@ -167,6 +168,39 @@ TEST(CmdTrain, ASecondSignalExitsAtOnce) {
   EXPECT_TRUE(status == 128 + SIGINT || status == 128 + SIGTERM) << status << "\n" << text_of(out);
   EXPECT_NE(text_of(out).find("second signal: exiting at once"), std::string::npos) << text_of(out);
   for (const auto& f : fs::directory_iterator(dir)) EXPECT_NE(f.path().extension(), ".ckpt") << f.path();
+}
+
+// negative values are errors naming the flag, not "unset" (on main each ran the config's values,
+// hence the time and memory limits)
+TEST(CmdTrain, NegativeFlagsAreErrors) {
+  const std::string logs = " --quiet --logs " + testing::TempDir() + "/herd_cmd_train_negative";
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"train --task flat --max_iterations 0 --num_envs -1" + logs, "--num_envs", "Value -1 not in range"},
+      {"train --task flat --num_envs 4 --max_iterations -1" + logs, "--max_iterations", "Value -1 not in range"},
+      {"train --task flat --num_envs 4 --max_iterations 0 --seed -5" + logs, "--seed", "Value -5 not in range"},
+      {"eval --num_envs -1 --logs " + testing::TempDir(), "--num_envs", "Value -1 not in range"}};
+  for (const auto& [args, flag, what] : cases) {
+    const Result r = test_support::herd_limited(args, 120, 4000);
+    EXPECT_NE(r.status, 0) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(flag), std::string::npos) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
+  }
+}
+
+// the hang and out-of-memory cases: refused at once, naming the key and the value
+TEST(CmdTrain, HostileSizesAreRefusedBeforeAllocating) {
+  const std::string logs = " --quiet --max_iterations 1 --logs " + testing::TempDir() + "/herd_cmd_train_sizes";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"train --task flat num_threads=100000" + logs, "config key 'num_threads' = 100000: must be <= 4 x"},
+      {"train --task flat ppo.num_threads=100000" + logs, "config key 'ppo.num_threads' = 100000: must be <= 4 x"},
+      {"train --task flat --num_envs 10000000" + logs, "config key 'num_envs' = 10000000: needs about "},
+      {"train --config /dev/zero" + logs, "config file /dev/zero: not a regular file"},
+      {"train --config " + testing::TempDir() + logs, ": is a directory"}};
+  for (const auto& [args, what] : cases) {
+    const Result r = test_support::herd_limited(args, 120, 4000);
+    EXPECT_NE(r.status, 0) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(what), std::string::npos) << args << "\n" << r.out;
+  }
 }
 
 }  // namespace

@@ -198,3 +198,45 @@ TEST(Config, TerrainLevelsAreADimension) {
 }
 
 }  // namespace
+
+namespace {
+
+// a key given twice is an error naming it (YAML would keep the first silently)
+TEST(Config, DuplicateKeysAreErrors) {
+  std::string m = error_of("num_envs: 4\nnum_envs: 8\n");
+  EXPECT_NE(m.find("my.yaml: key 'num_envs' appears twice"), std::string::npos) << m;
+  m = error_of("env:\n  kp: 300\n  kd: 5\n  kp: 80\n");
+  EXPECT_NE(m.find("key 'env.kp' appears twice"), std::string::npos) << m;
+  EXPECT_EQ(error_of("env:\n  kp: 300\nppo:\n  gamma: 0.9\n"), "");
+}
+
+// stated limits, each named with its value before anything is allocated
+TEST(Config, UpperBoundsNameTheKeyAndTheValue) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"num_threads: 100000\n", "config key 'num_threads' = 100000: must be <= 4 x this machine's"},
+      {"ppo:\n  num_threads: 100000\n", "config key 'ppo.num_threads' = 100000: must be <= 4 x"},
+      {"ppo:\n  actor_hidden: [100000000]\n", "config key 'ppo.actor_hidden[0]' = 100000000: must be <= 8192"},
+      {"tasks:\n  vx:\n    cells: 1000000000\n", "config key 'tasks.vx.cells' = 1000000000: must be in 1..100000"},
+      {"tasks:\n  vx:\n    cells: 1000\n  wz:\n    hi: 1\n    cells: 1001\n",
+       "the task space may have at most 1000000 tasks"},
+      {"env:\n  episode_length_s: 1e12\n", "env.episode_length_s = 1000000000000.000000: must be at most 1e8 policy steps"}};
+  for (const auto& [yaml, what] : cases) {
+    const std::string m = error_of(yaml);
+    EXPECT_NE(m.find(what), std::string::npos) << yaml << ": " << m;
+  }
+}
+
+// a directory or a device as the config file is refused before it is read
+TEST(Config, TheConfigFileMustBeARegularFile) {
+  for (const auto& [path, what] : {std::pair<std::string, std::string>{testing::TempDir(), ": is a directory"},
+                                   {"/dev/zero", "config file /dev/zero: not a regular file"}}) {
+    try {
+      rl::load_train_config(path);
+      ADD_FAILURE() << path;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace

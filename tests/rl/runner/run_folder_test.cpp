@@ -41,12 +41,15 @@ TEST(RunFolder, FindsTheNewestRunAndTheHighestCheckpoint) {
   const fs::path old_run = logs / "flat" / "2026-12-20_10-00-00", new_run = logs / "flat" / "2026-12-21_09-00-00_b";
   fs::create_directories(old_run);
   fs::create_directories(new_run);
+  touch(old_run / "model_1.ckpt");
+  touch(new_run / "model_1.ckpt");
   EXPECT_EQ(rl::find_run(logs.string(), "flat", ""), new_run.string());
   EXPECT_EQ(rl::find_run(logs.string(), "flat", "-1"), new_run.string());
   EXPECT_EQ(rl::find_run(logs.string(), "flat", "2026-12-20_10-00-00"), old_run.string());
   EXPECT_THROW(rl::find_run(logs.string(), "flat", "no_such_run"), std::invalid_argument);
   EXPECT_THROW(rl::find_run(logs.string(), "rough", ""), std::invalid_argument);
   // the highest iteration by number, not by name; other files are not checkpoints
+  fs::remove(new_run / "model_1.ckpt");
   EXPECT_THROW(rl::find_checkpoint(new_run.string(), -1), std::invalid_argument);
   for (const char* f : {"model_9.ckpt", "model_10.ckpt", "model_100_eval.json", "model_200.ckpt.tmp"}) touch(new_run / f);
   EXPECT_EQ(rl::find_checkpoint(new_run.string(), -1), (new_run / "model_10.ckpt").string());
@@ -81,6 +84,28 @@ TEST(RunFolder, ConfigRoundTripAndInference) {
   expected.env.randomization.push = false;
   EXPECT_EQ(rl::to_yaml(inf), rl::to_yaml(expected));
   EXPECT_THROW(rl::load_run_config((dir / "missing").string()), std::invalid_argument);
+}
+
+// a run that failed before its first checkpoint does not shadow the good runs as the newest; it
+// can still be named
+TEST(RunFolder, TheNewestRunIsTheNewestWithACheckpoint) {
+  const fs::path logs = fresh("herd_run_folder_failed");
+  const fs::path good = logs / "flat" / "2026-12-20_10-00-00", failed = logs / "flat" / "2026-12-21_09-00-00";
+  fs::create_directories(good);
+  fs::create_directories(failed);
+  touch(good / "model_50.ckpt");
+  touch(failed / "metrics.csv");
+  touch(failed / "model_51.ckpt.tmp");
+  EXPECT_EQ(rl::find_run(logs.string(), "flat", ""), good.string());
+  EXPECT_EQ(rl::find_run(logs.string(), "flat", "2026-12-21_09-00-00"), failed.string());
+  fs::remove(good / "model_50.ckpt");
+  try {
+    rl::find_run(logs.string(), "flat", "");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no run with a model_<iteration>.ckpt under"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(2 run folders without one)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
