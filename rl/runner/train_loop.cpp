@@ -10,6 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "base/finite.h"
 #include "base/format.h"
 #include "base/sections.h"
 #include "curriculum/report.h"
@@ -48,8 +49,69 @@ std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs
 
 // ---- the trainer ----
 
+namespace {
+
+// MemAvailable of /proc/meminfo in bytes (nullopt where it cannot be read)
+std::optional<double> available_memory() {
+  std::ifstream in("/proc/meminfo");
+  for (std::string key; in >> key;) {
+    double kb = 0;
+    in >> kb;
+    if (key == "MemAvailable:") return kb * 1024.0;
+    in.ignore(1 << 10, '\n');
+  }
+  return std::nullopt;
+}
+
+// num_envs x an estimate of the bytes per env against the memory available, before anything large
+// is allocated: PPO's storage and minibatch from the config, 40 KiB for the env (measured: `--task
+// flat` at 0 iterations held 48.8 KB more per env from 256 to 8448 envs, 9 KB of it PPO's storage)
+void check_memory(const TrainConfig& c) {
+  const double nobs = rl::num_observations(c.env), na = rl::kNumActions, T = c.ppo.num_steps_per_env;
+  double hidden = 0;
+  for (int w : c.ppo.actor_hidden) hidden += w;
+  for (int w : c.ppo.critic_hidden) hidden += w;
+  const double copies = c.ppo.symmetry.use_data_augmentation ? 2 : 1;
+  const double per_env = 40 * 1024.0 + 4 * T * (nobs + 3 * na + 7) +
+                         4 * copies * std::ceil(T / c.ppo.num_mini_batches) * (nobs + 3 * na + 5 + 3 * hidden);
+  const std::optional<double> avail = available_memory();
+  if (avail && per_env * c.num_envs > *avail)
+    throw std::invalid_argument(fmt::format(
+        "config key 'num_envs' = {}: needs about {} MB ({} KB per env), more than the {} MB available (MemAvailable)",
+        c.num_envs, std::llround(per_env * c.num_envs / 1e6), std::llround(per_env / 1e3), std::llround(*avail / 1e6)));
+}
+
+// a non-finite value or return (a diverged critic) stops training before anything learns from it
+void check_values(int64_t it, const rl::Ppo<float>& ppo) {
+  const rl::RolloutStorage<float>& rs = ppo.storage();
+  const int n = ppo.num_envs();
+  for (Eigen::Index k = 0; k < rs.values.size(); ++k) {
+    const bool value_ok = std::isfinite(rs.values[k]);
+    if (value_ok && std::isfinite(rs.returns[k])) continue;
+    const std::string p = ppo.non_finite();
+    throw std::runtime_error(fmt::format("iteration {}: the {} of env {} at step {} is {}{}", it,
+                                         value_ok ? "return" : "value", k % n, k / n,
+                                         value_ok ? rs.returns[k] : rs.values[k], p.empty() ? "" : " (" + p + ")"));
+  }
+}
+
+// training stops at a non-finite loss, gradient norm or parameter, naming each
+void check_update(int64_t it, const rl::PpoStats& s, const rl::Ppo<float>& ppo) {
+  std::string bad;
+  const std::pair<const char*, double> quantities[] = {{"value loss", s.value_loss}, {"surrogate loss", s.surrogate_loss},
+                                                       {"entropy", s.entropy},       {"KL", s.kl},
+                                                       {"symmetry loss", s.mirror_loss}, {"gradient norm", s.grad_norm}};
+  for (const auto& [name, x] : quantities)
+    if (!std::isfinite(x)) bad += fmt::format("{}{} = {}", bad.empty() ? "" : ", ", name, x);
+  if (const std::string p = ppo.non_finite(); !p.empty()) bad += (bad.empty() ? "" : ", ") + p;
+  if (!bad.empty()) throw std::runtime_error(fmt::format("iteration {}: the PPO update is not finite: {}", it, bad));
+}
+
+}  // namespace
+
 Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_d()), rng_(cfg.seed) {
   validate(cfg_);
+  check_memory(cfg_);
   curriculum::CurriculumConfig cc = cfg_.curriculum;
   cc.seed = cfg_.seed * 1000003ULL + cfg_.curriculum.seed;  // --seed moves the task draws too
   cur_ = std::make_unique<curriculum::Curriculum>(curriculum::TaskSpace(task_space_config(cfg_.tasks)), cc);
@@ -65,6 +127,8 @@ Trainer::Trainer(const TrainConfig& cfg) : cfg_(cfg), model_(robot::load_anymal_
   stage_log_ = std::make_unique<StageLog>(cur_->space(), cfg_.num_envs, env_->max_episode_length());
   for (int e = 0; e < cfg_.num_envs; ++e) stage_log_->start(e, env_->task(e), cfg_.init_at_random_ep_len);
   gae_scores_ = std::make_unique<AbsGaeScores>(cfg_.num_envs);
+  ppo_time_outs_.resize(size_t(cfg_.num_envs));
+  blown_envs_.resize(size_t(cfg_.num_envs));
 }
 
 Trainer::~Trainer() = default;
@@ -77,18 +141,31 @@ IterationStats Trainer::iterate() {
   // a pure function of the iteration counter, so a resumed run sets the same factor
   st.penalty_scale = rl::penalty_scale(cfg_.env, ppo_->iteration());
   env_->set_penalty_scale(st.penalty_scale);
+  const int64_t it = ppo_->iteration() + 1;  // the iteration this call runs, as the console counts
   std::array<double, rl::kNumRewardTerms> sums{};
+  std::fill(blown_envs_.begin(), blown_envs_.end(), uint8_t(0));
+  masked_.clear();
   for (int t = 0; t < T; ++t) {
     const float* actions = ppo_->act(env_->observations(), nullptr, rng_);
     env_->step(actions);
-    ppo_->process_env_step(env_->rewards(), env_->dones(), env_->time_outs());
+    // a blow-up is the simulator's failure, not the policy's: PPO bootstraps it as a time-out
+    const uint8_t* blown = env_->blown_up();
+    for (int e = 0; e < cfg_.num_envs; ++e) {
+      ppo_time_outs_[e] = env_->time_outs()[e] | blown[e];
+      if (!blown[e]) continue;
+      if (masked_.empty()) st.first_blow_up = fmt::format("env {} at step {}: {}", e, t, env_->blow_up_cause(e));
+      masked_.emplace_back(t, e);
+      blown_envs_[e] = 1;
+    }
+    ppo_->process_env_step(env_->rewards(), env_->dones(), ppo_time_outs_.data());
     // the stage log's EPTE-SP trackers; a finished env starts its next episode
     for (int e = 0; e < cfg_.num_envs; ++e) {
       const rl::StepTrace& tr = env_->trace(e);
-      stage_log_->step(e, tr, env_->full_weight_rewards()[e]);
+      if (!blown[e]) stage_log_->step(e, tr, env_->full_weight_rewards()[e]);  // a blown-up episode is counted apart
       if (tr.done) stage_log_->start(e, env_->task(e));
     }
     for (const rl::EpisodeRecord& r : env_->finished()) {
+      if (r.blown_up) continue;  // counted apart, fed to nothing
       // fed to the curriculum once the rollout's GAE is known; a partial first episode is not
       if (!r.partial) pending_.emplace_back(t, r);
       rew_buffer_.push_back(r.reward);
@@ -98,7 +175,14 @@ IterationStats Trainer::iterate() {
       st.episodes += 1;
     }
   }
+  st.blown_up = int(std::count(blown_envs_.begin(), blown_envs_.end(), uint8_t(1)));
+  if (st.blown_up > cfg_.max_blown_up_share * cfg_.num_envs)
+    throw std::runtime_error(fmt::format(
+        "iteration {}: {} of {} envs ({}%) blew up, more than max_blown_up_share = {}%; the first: {}", it, st.blown_up,
+        cfg_.num_envs, base::num(100.0 * st.blown_up / cfg_.num_envs, 3), base::num(100.0 * cfg_.max_blown_up_share),
+        st.first_blow_up));
   ppo_->compute_returns(env_->observations());
+  check_values(it, *ppo_);
   // the finished episodes with their mean |GAE| (PLR's score; logged for every strategy)
   const rl::RolloutStorage<float>& rs = ppo_->storage();
   gae_scores_->add_rollout(T, cfg_.num_envs, rs.returns.data(), rs.values.data(), rs.dones.data(), episode_gae_);
@@ -110,8 +194,16 @@ IterationStats Trainer::iterate() {
     cur_->add_episode(r.task, r.full_weight_reward, g);
   }
   pending_.clear();
+  // a blown-up sample teaches nothing: advantage 0 (no surrogate gradient), value target its own value
+  rl::RolloutStorage<float>& rw = ppo_->storage();
+  for (const auto& [t, e] : masked_) {
+    const size_t k = size_t(t) * cfg_.num_envs + e;
+    rw.advantages[k] = 0.0f;
+    rw.returns[k] = rw.values[k];
+  }
   const auto t1 = clock::now();
   st.ppo = ppo_->update(rng_);
+  check_update(it, st.ppo, *ppo_);
   used_dist_ = cur_->distribution();
   st.stage_closed = cur_->end_iteration();
   if (st.stage_closed) stage_log_->end_stage(*cur_, used_dist_);
@@ -178,6 +270,9 @@ void Trainer::load(const std::string& path) {
     const std::vector<double> len = ep.get_vector<double>(rew.size());
     ep.finish();
     if (rew.size() > 100) ep.fail(std::to_string(rew.size()) + " episodes, the buffers hold 100");
+    for (const auto& [v, what] : {std::pair{&rew, "episode reward"}, {&len, "episode length"}})
+      if (const std::string bad = base::first_non_finite(v->data(), v->size(), what); !bad.empty())
+        ep.fail(bad + " is not finite");
     env_->load_state(string_of("env"));
     gae_scores_->load_state(string_of("gae_scores"));
     stage_log_->load_state(string_of("stage_log"));
@@ -195,7 +290,8 @@ std::vector<std::string> metric_tags() {
   std::vector<std::string> t = {"Loss/value_function", "Loss/surrogate",    "Loss/entropy",
                                 "Loss/learning_rate",  "Policy/mean_noise_std", "Perf/total_fps",
                                 "Perf/collection time", "Perf/learning_time", "Train/mean_reward",
-                                "Train/mean_episode_length", "Train/penalty_scale", "Loss/symmetry"};
+                                "Train/mean_episode_length", "Train/penalty_scale", "Loss/symmetry",
+                                "Train/blown_up_envs"};
   for (int k = 0; k < rl::kNumRewardTerms; ++k) t.push_back(std::string("Episode_Reward/") + rl::reward_term_name(k));
   return t;
 }
@@ -209,6 +305,7 @@ std::vector<std::optional<double>> metric_values(const IterationStats& s) {
   v.push_back(s.has_episodes ? std::optional(s.mean_episode_length) : std::nullopt);
   v.push_back(s.penalty_scale);
   v.push_back(s.ppo.mirror_loss);
+  v.push_back(s.blown_up);
   for (int k = 0; k < rl::kNumRewardTerms; ++k)
     v.push_back(s.episodes ? std::optional(s.episode_terms[k]) : std::nullopt);
   return v;
@@ -239,6 +336,7 @@ void print_block(std::ostream& os, const IterationStats& s, int64_t last, double
     line("Mean episode length", fmt::format("{:.2f}", s.mean_episode_length));
   }
   if (s.penalty_scale < 1.0) line("Penalty scale", fmt::format("{:.3f}", s.penalty_scale));
+  if (s.blown_up) line("Blown-up envs (reset, masked)", fmt::format("{} (first: {})", s.blown_up, s.first_blow_up));
   if (s.episodes)
     for (int k = 0; k < rl::kNumRewardTerms; ++k)
       line(std::string("Mean episode ") + rl::reward_term_name(k), fmt::format("{:.4f}", s.episode_terms[k]));
@@ -308,7 +406,12 @@ std::string train(const TrainOptions& opt) {
   std::string resume_from;
   if (opt.resume) resume_from = find_checkpoint(find_run(opt.logs_root, cfg.experiment_name, opt.load_run), opt.checkpoint);
   Trainer tr(cfg);
-  if (opt.resume) tr.load(resume_from);
+  if (opt.resume) {
+    tr.load(resume_from);
+    if (opt.out)
+      *opt.out << "resuming from " << resume_from << ": " << tr.iteration() << " iterations done, continuing at iteration "
+               << tr.iteration() + 1 << "\n";
+  }
   const fs::path dir = create_run_folder(opt);
   tr.stage_log().open(dir.string());
   write_run_config(dir.string(), cfg, resume_from);
@@ -317,21 +420,39 @@ std::string train(const TrainOptions& opt) {
   const int64_t first = tr.iteration(), last = first + cfg.max_iterations;
   const auto start = std::chrono::steady_clock::now();
   int64_t steps = 0;
-  while (tr.iteration() < last) {
-    const IterationStats s = tr.iterate();
-    steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
-    metrics.write(s);
-    if (opt.out) {
-      const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = total / double(s.iteration - first) * double(last - s.iteration);
-      print_block(*opt.out, s, last, total, eta, steps);
-      if (s.stage_closed)
-        *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
-                 << fmt::format("{:.3f}", s.success_rate) << "\n";
+  std::string saved;  // the newest checkpoint of this run
+  auto save = [&](int64_t iteration) {
+    saved = (dir / checkpoint_name(iteration)).string();
+    tr.save(saved);
+  };
+  try {
+    while (tr.iteration() < last) {
+      const IterationStats s = tr.iterate();
+      steps += int64_t(cfg.ppo.num_steps_per_env) * cfg.num_envs;
+      metrics.write(s);
+      if (opt.out) {
+        const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double eta = total / double(s.iteration - first) * double(last - s.iteration);
+        print_block(*opt.out, s, last, total, eta, steps);
+        if (s.stage_closed)
+          *opt.out << "curriculum " << curriculum::summary(tr.curriculum(), 5) << " | success rate "
+                   << fmt::format("{:.3f}", s.success_rate) << "\n";
+      }
+      if (s.iteration % cfg.save_interval == 0 || s.iteration == last) save(s.iteration);
+      if (opt.stop && opt.stop->load() != 0) {
+        if (saved != (dir / checkpoint_name(s.iteration)).string()) save(s.iteration);
+        throw TrainingInterrupted(fmt::format("stopped after iteration {}: checkpoint {} written; --resume continues "
+                                              "from it at iteration {}", s.iteration, saved, s.iteration + 1),
+                                  opt.stop->load(), saved);
+      }
     }
-    if (s.iteration % cfg.save_interval == 0 || s.iteration == last) tr.save((dir / checkpoint_name(s.iteration)).string());
+    if (cfg.max_iterations == 0) save(tr.iteration());
+  } catch (const TrainingInterrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{} (run folder {}: {})", e.what(), dir.string(),
+                                         saved.empty() ? "no checkpoint written" : "its newest checkpoint " + saved + " is kept"));
   }
-  if (cfg.max_iterations == 0) tr.save((dir / checkpoint_name(tr.iteration())).string());
   return dir.string();
 }
 
