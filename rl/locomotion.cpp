@@ -233,7 +233,10 @@ struct LocomotionImpl {
         // height above the ground under the centre; off the field (NaN) the foot adds nothing
         const double h = fm.centre[f].z - double(hf.height(fm.centre[f].x, fm.centre[f].y));
         const double err = h - cfg.foot_clearance_target;
-        if (std::isfinite(h)) in.foot_clearance += err * err * std::tanh(cfg.foot_clearance_tanh * fm.speed_xy[f]);
+        if (!std::isfinite(h)) continue;
+        const double moving = std::tanh(cfg.foot_clearance_tanh * fm.speed_xy[f]);
+        in.foot_clearance += err * err * moving;
+        in.foot_swing += 0.25 * moving * std::exp(-err * err / cfg.foot_clearance_std);
       }
     }
     in.penalty_scale = penalty_k;

@@ -104,6 +104,10 @@ struct LocomotionConfig {
   double foot_clearance_target = 0.1;
   double foot_clearance_std = 0.05;
   double foot_clearance_tanh = 2.0;
+  // the foot-clearance term's form: false, IsaacLab's (one exp over the feet's summed errors, so feet
+  // that do not move earn the full weight) or true, per moving foot under a moving command (|v*_xy| above
+  // air_time_min_command): (1/4) sum_f tanh(k |v_xy,f|) exp(-(h_f - h*)^2 / std), 0 for still feet
+  bool foot_clearance_swing = false;
   // how touchdowns are counted for the air-time reward: "policy_step" (legged_gym, the code base of
   // the paper's reward table: foot contact read once per policy step, OR-ed with the previous step's,
   // so lifts of one policy step do not count) or "physics_step" (IsaacLab's ContactSensor: every
@@ -182,6 +186,7 @@ struct RewardInput {
   double air_time_sum = 0.0;                   // sum over feet touching down of (t_air - target)
   double feet_slide = 0.0;                     // sum over feet in contact of |v_xy| of the foot centre, m/s
   double foot_clearance = 0.0;                 // sum_f (h_f - h*)^2 tanh(k |v_xy,f|), m^2
+  double foot_swing = 0.0;                     // (1/4) sum_f tanh(k |v_xy,f|) exp(-(h_f - h*)^2 / std)
   double penalty_scale = 1.0;                  // the cost terms' curriculum factor k
 };
 // out[t] = weight_t * term_t * dt for every term (times in.penalty_scale for the cost terms);

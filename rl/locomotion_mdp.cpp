@@ -127,7 +127,8 @@ void reward_terms(const LocomotionConfig& c, const RewardInput& in, double dt, s
   out[kFeetAirTime] = moving ? w.feet_air_time * in.air_time_sum : 0.0;
   out[kFlatOrientation] = -w.flat_orientation * (sq(in.gravity_b[0]) + sq(in.gravity_b[1]));
   out[kFeetSlide] = -w.feet_slide * in.feet_slide;
-  out[kFootClearance] = w.foot_clearance * std::exp(-in.foot_clearance / c.foot_clearance_std);
+  out[kFootClearance] = c.foot_clearance_swing ? (moving ? w.foot_clearance * in.foot_swing : 0.0)
+                                               : w.foot_clearance * std::exp(-in.foot_clearance / c.foot_clearance_std);
   // every term but the two tracking terms is a cost under the curriculum factor
   const bool tracking_only = c.curriculum_signal == "tracking";
   double full = 0.0;

@@ -67,6 +67,7 @@ void visit(V& v, rl::LocomotionConfig& c) {
   v.field("foot_clearance_target", c.foot_clearance_target);
   v.field("foot_clearance_std", c.foot_clearance_std);
   v.field("foot_clearance_tanh", c.foot_clearance_tanh);
+  v.field("foot_clearance_swing", c.foot_clearance_swing);
   v.field("air_time_mode", c.air_time_mode);
   v.field("random_yaw", c.random_yaw);
   v.field("only_positive_rewards", c.only_positive_rewards);

@@ -163,6 +163,47 @@ TEST(Locomotion, FootClearanceOfStandingFeet) {
   EXPECT_NEAR(step_reward(r + 0.1, 1e9), full * std::exp(-4 * 0.01 / 0.05), 1e-2 * full);
 }
 
+// the swing form pays moving feet only: a standing robot under a moving command earns (nearly)
+// nothing where IsaacLab's form pays the full weight; the term is w * foot_swing under a moving
+// command and 0 below air_time_min_command
+TEST(Locomotion, FootClearanceSwingFormPaysNoStillFeet) {
+  auto step_reward = [](bool swing) {
+    rl::LocomotionConfig c = quiet_config();
+    c.rewards = {};
+    c.rewards.track_lin_vel_xy = c.rewards.track_ang_vel_z = c.rewards.lin_vel_z = c.rewards.ang_vel_xy = 0;
+    c.rewards.joint_acc = c.rewards.joint_vel = c.rewards.joint_torque = c.rewards.action_rate = 0;
+    c.rewards.collisions = c.rewards.feet_air_time = 0;
+    c.rewards.foot_clearance = 0.5;
+    c.foot_clearance_target = robot::anymal_d_foot_radius;
+    c.foot_clearance_swing = swing;
+    Tasks src({task(1.0, 1.0)});
+    rl::Locomotion env(c, world().model, world().terrain, 2, 3, src, 1);
+    env.reset();
+    std::vector<float> a(12 * 2, 0.0f);
+    for (int k = 0; k < 100; ++k) env.step(a.data());
+    return double(env.rewards()[0]);
+  };
+  const double full = 0.5 * 0.02;
+  EXPECT_NEAR(step_reward(false), full, 1e-3 * full);
+  EXPECT_LT(step_reward(true), 1e-2 * full);
+
+  rl::LocomotionConfig c;
+  c.rewards = {};
+  c.rewards.track_lin_vel_xy = c.rewards.track_ang_vel_z = 0;
+  c.rewards.foot_clearance = 1.5;
+  c.foot_clearance_swing = true;
+  rl::RewardInput in;
+  in.foot_swing = 0.4;
+  in.foot_clearance = 0.0;
+  std::array<double, rl::kNumRewardTerms> out;
+  in.command = {0.5, 0.0, 0.0};
+  rl::reward_terms(c, in, 0.02, out);
+  EXPECT_DOUBLE_EQ(out[rl::kFootClearance], 1.5 * 0.4 * 0.02);
+  in.command = {0.05, 0.0, 0.0};
+  rl::reward_terms(c, in, 0.02, out);
+  EXPECT_EQ(out[rl::kFootClearance], 0.0);
+}
+
 TEST(Locomotion, OnlyPositiveRewardsClipsTheStepRewardNotTheEpisodeSums) {
   // a penalty-only task (no tracking weights) under a shaking policy: every step's summed reward is
   // < 0 without the clip and exactly 0 with it, while the per-term episode sums stay the same
