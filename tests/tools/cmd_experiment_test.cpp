@@ -67,7 +67,9 @@ TEST(CmdExperiment, TinyGridEndToEnd) {
   int method_rows = -1;
   for (std::string l; std::getline(per_method, l);) {
     ++method_rows;
-    if (method_rows == 1) EXPECT_EQ(l.rfind("lp,2,", 0), 0u) << l;
+    if (method_rows == 1) {
+      EXPECT_EQ(l.rfind("lp,2,", 0), 0u) << l;
+    }
   }
   EXPECT_EQ(method_rows, 2);
   // the figures
