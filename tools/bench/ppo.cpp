@@ -7,23 +7,10 @@
 #include <vector>
 
 #include "rl/ppo/ppo.h"
+#include "tools/support/ppo_bench.h"
 
 namespace {
 
-// fills the storage with a rollout of random observations and rewards (the env is not timed)
-void fill(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vector<float>& rew,
-          std::vector<uint8_t>& done) {
-  for (int t = 0; t < ppo.config().num_steps_per_env; ++t) {
-    for (float& x : obs) x = float(rng.normal());
-    ppo.act(obs.data(), nullptr, rng);
-    for (size_t j = 0; j < rew.size(); ++j) {
-      rew[j] = float(rng.normal());
-      done[j] = rng.uniform() < 0.02;
-    }
-    ppo.process_env_step(rew.data(), done.data(), done.data());
-  }
-  ppo.compute_returns(obs.data());
-}
 
 constexpr int kNumEnvs = 4096;
 
@@ -53,7 +40,7 @@ void BM_PpoUpdate(benchmark::State& state) {
   std::vector<uint8_t> done(num_envs);
   for (auto _ : state) {
     state.PauseTiming();
-    fill(ppo, rng, obs, rew, done);
+    tools::fill_ppo_rollout(ppo, rng, obs, rew, done);
     state.ResumeTiming();
     const rl::PpoStats st = ppo.update(rng);
     benchmark::DoNotOptimize(st.value_loss);

@@ -151,19 +151,6 @@ class Products {
   std::unique_ptr<rl::OnednnMlp> dnnl_;
 };
 
-// a rollout of random observations and rewards into the storage (not timed)
-void fill(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vector<float>& rew, std::vector<uint8_t>& done) {
-  for (int t = 0; t < ppo.config().num_steps_per_env; ++t) {
-    for (float& x : obs) x = float(rng.normal());
-    ppo.act(obs.data(), nullptr, rng);
-    for (size_t j = 0; j < rew.size(); ++j) {
-      rew[j] = float(rng.normal());
-      done[j] = rng.uniform() < 0.02;
-    }
-    ppo.process_env_step(rew.data(), done.data(), done.data());
-  }
-  ppo.compute_returns(obs.data());
-}
 
 const char* name(rl::Backend b) { return b == rl::Backend::Onednn ? "onednn" : "eigen"; }
 
@@ -226,7 +213,7 @@ PpoBenchReport run_ppo_bench(const PpoBenchOptions& o, const std::function<void(
       for (int rep = 0; rep < o.repeats; ++rep) {
         peak();
         for (Cell& c : cells) {
-          fill(*c.ppo, rng, obs, rew, done);
+          fill_ppo_rollout(*c.ppo, rng, obs, rew, done);
           double w0 = wall_seconds(), c0 = cpu_seconds();
           c.ppo->update(rng);
           c.wall.push_back(wall_seconds() - w0);
@@ -306,6 +293,19 @@ nlohmann::json ppo_bench_json(const PpoBenchReport& r) {
   }
   for (const auto& [t, g] : r.fma_gflops) fma.push_back({{"threads", t}, {"gflops", g}, {"cpu_gflops", r.cpu_peak(t)}});
   return {{"ppo", rows}, {"fma_peak", fma}, {"onednn_kernel", r.kernel}};
+}
+
+void fill_ppo_rollout(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vector<float>& rew, std::vector<uint8_t>& done) {
+  for (int t = 0; t < ppo.config().num_steps_per_env; ++t) {
+    for (float& x : obs) x = float(rng.normal());
+    ppo.act(obs.data(), nullptr, rng);
+    for (size_t j = 0; j < rew.size(); ++j) {
+      rew[j] = float(rng.normal());
+      done[j] = rng.uniform() < 0.02;
+    }
+    ppo.process_env_step(rew.data(), done.data(), done.data());
+  }
+  ppo.compute_returns(obs.data());
 }
 
 }  // namespace tools

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rl/ppo/config.h"
+#include "rl/ppo/ppo.h"
 
 namespace tools {
 
@@ -52,5 +53,9 @@ std::string ppo_bench_table(const PpoBenchReport& r);
 // {"ppo": [{network, backend, threads, update_s, gflops, peak_fraction, gemm_s, gemm_gflops,
 //  gemm_peak_fraction, update_cpu_s, cpu_peak_fraction, ...}], "fma_peak": [{threads, gflops, cpu_gflops}]}
 nlohmann::json ppo_bench_json(const PpoBenchReport& r);
+
+// fills PPO's storage with a rollout of random observations, rewards and dones (no env)
+void fill_ppo_rollout(rl::Ppo<float>& ppo, rl::Rng& rng, std::vector<float>& obs, std::vector<float>& rew,
+                      std::vector<uint8_t>& done);
 
 }  // namespace tools
