@@ -235,8 +235,11 @@ struct LocomotionImpl {
         const double err = h - cfg.foot_clearance_target;
         if (!std::isfinite(h)) continue;
         const double moving = std::tanh(cfg.foot_clearance_tanh * fm.speed_xy[f]);
-        in.foot_clearance += err * err * moving;
-        in.foot_swing += 0.25 * moving * std::exp(-err * err / cfg.foot_clearance_std);
+        // only the configured form's sum: the other one is never read
+        if (cfg.foot_clearance_swing)
+          in.foot_swing += 0.25 * moving * std::exp(-err * err / cfg.foot_clearance_std);
+        else
+          in.foot_clearance += err * err * moving;
       }
     }
     in.penalty_scale = penalty_k;
