@@ -328,7 +328,19 @@ std::string Locomotion::blow_up_cause(int env) const {
 }
 int Locomotion::task(int env) const { return impl_->book.at(env).task; }
 int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
-double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
+double Locomotion::base_height(int env) const { return q(env)[2]; }
+
+const float* Locomotion::q(int env) const {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("Locomotion::q: env " + std::to_string(env));
+  return impl_->phys.q(env);
+}
+const float* Locomotion::v(int env) const {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("Locomotion::v: env " + std::to_string(env));
+  return impl_->phys.v(env);
+}
+double Locomotion::friction(int env) const { return impl_->phys.params(env)[0]; }
+double Locomotion::added_base_mass(int env) const { return impl_->phys.params(env)[1]; }
+const sim::Heightfield& Locomotion::field(int env) const { return *impl_->phys.field(env); }
 
 void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) {
   if (env < 0 || env >= impl_->n) throw std::out_of_range("set_base_velocity: env " + std::to_string(env));

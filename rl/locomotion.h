@@ -310,8 +310,17 @@ class Locomotion {
   const StepTrace& trace(int env) const;
   int task(int env) const;
   int episode_length(int env) const;
-  // base height and joint state of env (play)
+  // base height of env in the world (q[2]; on uneven ground not the height above it)
   double base_height(int env) const;
+  // env's generalized position (nq = 19: base position, quaternion w x y z, 12 joints) and velocity
+  // (nv = 18: base linear in the world, angular in the base frame, 12 joints)
+  const float* q(int env) const;
+  const float* v(int env) const;
+  // env's start-up randomization as drawn: friction coefficient and added base mass (kg)
+  double friction(int env) const;
+  double added_base_mass(int env) const;
+  // the field env stands on
+  const sim::Heightfield& field(int env) const;
 
   // overwrite one env's base linear velocity (world frame), e.g. a push from a test or a tool
   void set_base_velocity(int env, const std::array<double, 3>& v_world);

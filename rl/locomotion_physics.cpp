@@ -179,6 +179,11 @@ void Physics::set_params(int e, float mu, float added_base_mass) {
   impl_->prm.at(e).added_base_mass = added_base_mass;
 }
 
+std::array<float, 2> Physics::params(int e) const {
+  const sim::Params<float> p = impl_->eng ? impl_->eng->params(e) : impl_->prm.at(e);
+  return {p.mu, p.added_base_mass};
+}
+
 void Physics::reset(int e, const float* q) {
   if (impl_->eng) {
     float v[6 + 12] = {};

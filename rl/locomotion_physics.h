@@ -39,6 +39,8 @@ class Physics {
   const sim::Heightfield* field(int e) const;
   // friction and added base mass (domain randomization); the motor gains come from the config
   void set_params(int e, float mu, float added_base_mass);
+  // env e's friction and added base mass as set
+  std::array<float, 2> params(int e) const;
   // q (nq) at zero velocity; clears the warm start, the feet's air time and the outputs of env e
   void reset(int e, const float* q);
   // overwrite the base's world linear velocity, keeping everything else (pushes)

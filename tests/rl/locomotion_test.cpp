@@ -2,13 +2,18 @@
 // vs termination flags, episode records, thread independence, and the saved state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "base/thread_pool.h"
 #include "rl/locomotion.h"
+#include "rl/locomotion_physics.h"
 #include "robot/anymal_d.h"
+#include "sim/collision.h"
 #include "tests/support/sections_edit.h"
 
 namespace {
@@ -491,3 +496,305 @@ TEST(Locomotion, SavedStateWithANonFiniteNumberIsRefused) {
   }
   EXPECT_EQ(a.save_state(), before);
 }
+
+// ---- the task on rough ground, and the events that end or disturb an episode ----
+
+namespace {
+
+// every terrain type at its hardest level, on fields that reach 4 m beyond the spawns
+struct RoughWorld {
+  sim::Model model = robot::load_anymal_d();
+  std::vector<terrain::TerrainKey> keys = {{terrain::TerrainType::Rough, 3},     {terrain::TerrainType::StairsUp, 3},
+                                           {terrain::TerrainType::StairsDown, 3}, {terrain::TerrainType::SlopeUp, 3},
+                                           {terrain::TerrainType::SlopeDown, 3}};
+  terrain::TerrainSet terrain{[] {
+                                terrain::LayoutParams p;
+                                p.reach = 4.0;
+                                return p;
+                              }(),
+                              keys, 11};
+};
+
+RoughWorld& rough() {
+  static RoughWorld w;
+  return w;
+}
+
+rl::TaskInfo task_on(terrain::TerrainKey key, double vlo = 0.0, double vhi = 0.0) {
+  rl::TaskInfo t = task(vlo, vhi);
+  t.terrain = key;
+  return t;
+}
+
+// the lowest clearance (m) above the field of sample points of env's geoms on the bodies `body`
+// (-1: every body): box corners, edge and face midpoints; cylinder rims and centres; 98 points of
+// each sphere's surface. Negative: a point is inside the ground
+double lowest_clearance(const sim::Model& m, const sim::Heightfield& hf, const float* qf, int body = -1) {
+  sim::Kinematics<double> k(m);
+  std::vector<double> q(qf, qf + m.nq);
+  sim::forward_kinematics(m, k, q.data());
+  double lowest = 1e9;
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (body >= 0 && m.geom_body[g] != body) continue;
+    const sim::Pose<double> X = sim::geom_pose(m, k, g);
+    const sim::Vec3d& e = m.geom_size[g];
+    std::vector<sim::Vec3<double>> pts;
+    if (m.geom_type[g] == sim::GeomType::Box) {
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) pts.push_back({a * e[0], b * e[1], c * e[2]});
+    } else if (m.geom_type[g] == sim::GeomType::Cylinder) {
+      for (int side = -1; side <= 1; side += 2) {
+        pts.push_back({0.0, 0.0, side * e[1]});
+        for (int i = 0; i < 16; ++i) pts.push_back({e[0] * std::cos(i * M_PI / 8), e[0] * std::sin(i * M_PI / 8), side * e[1]});
+      }
+    } else {
+      for (int i = 0; i <= 6; ++i)
+        for (int j = 0; j < 14; ++j) {
+          const double th = M_PI * i / 6, ph = 2 * M_PI * j / 14;
+          pts.push_back({e[0] * std::sin(th) * std::cos(ph), e[0] * std::sin(th) * std::sin(ph), e[0] * std::cos(th)});
+        }
+    }
+    for (const auto& p : pts) {
+      const sim::Vec3<double> w = X.R * p + X.p;
+      lowest = std::min(lowest, w.z - double(hf.height(w.x, w.y)));
+    }
+  }
+  return lowest;
+}
+
+// the scan (noise off) is base z - field height - 0.5 at 25 x 11 points turned by the base's yaw,
+// clipped to [-1, 1], on the env's own field: at the spawn and after the robot has moved
+TEST(LocomotionRough, HeightScanReadsTheFieldUnderTheScanPoints) {
+  rl::LocomotionConfig c = quiet_config();
+  c.height_scan = true;
+  c.random_yaw = true;
+  for (const terrain::TerrainKey key : {terrain::TerrainKey{terrain::TerrainType::Rough, 3},
+                                        terrain::TerrainKey{terrain::TerrainType::StairsUp, 3}}) {
+    SCOPED_TRACE(terrain::terrain_type_name(key.type));
+    Tasks src({task_on(key)});
+    rl::Locomotion env(c, rough().model, rough().terrain, 8, 3, src);
+    env.reset();
+    for (int k = 0; k < 3; ++k) {
+      double lo = 1e9, hi = -1e9;
+      for (int e = 0; e < 8; ++e) {
+        const float* q = env.q(e);
+        const double w = q[3], x = q[4], y = q[5], z = q[6];
+        const double yaw = std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+        const float* o = env.observations() + size_t(e) * env.num_obs() + 48;
+        for (int l = 0; l < 11; ++l)
+          for (int i = 0; i < 25; ++i) {
+            const double px = -1.2 + 0.1 * i, py = -0.5 + 0.1 * l;
+            const double wx = q[0] + std::cos(yaw) * px - std::sin(yaw) * py;
+            const double wy = q[1] + std::sin(yaw) * px + std::cos(yaw) * py;
+            const double want = std::clamp(q[2] - double(env.field(e).height(wx, wy)) - 0.5, -1.0, 1.0);
+            ASSERT_NEAR(o[l * 25 + i], want, 1e-5) << "env " << e << " point " << l * 25 + i;
+            lo = std::min(lo, want), hi = std::max(hi, want);
+          }
+      }
+      EXPECT_GT(hi - lo, 0.05);  // the ground under the scan is not flat
+      std::vector<float> a = actions(8, k);
+      for (int s = 0; s < 10; ++s) env.step(a.data());
+    }
+  }
+}
+
+// limp legs (kp = kd = 0): the robot collapses until its base lands. The episode ends as a fall
+// (terminated, no time-out) at the first step whose largest base contact force, as rl::Physics
+// computes it from the same start, exceeds env.base_contact_threshold, with the base on the ground
+// then; a threshold above every force seen never ends it
+TEST(LocomotionRough, BaseContactTerminatesAtTheFirstStepAboveTheThreshold) {
+  for (const terrain::TerrainKey key : {terrain::TerrainKey{terrain::TerrainType::Flat, 0},
+                                        terrain::TerrainKey{terrain::TerrainType::Rough, 3}}) {
+    SCOPED_TRACE(terrain::terrain_type_name(key.type));
+    const terrain::TerrainSet& ts = key.type == terrain::TerrainType::Flat ? world().terrain : rough().terrain;
+    rl::LocomotionConfig c = quiet_config();
+    c.kp = 0.0, c.kd = 0.0;
+    const int n = 4, steps = 60;
+    Tasks src({task_on(key)});
+    // the base force and the base's clearance above the ground of every env and step on the
+    // physics alone, from the task's spawns
+    std::vector<std::vector<float>> force(n);
+    std::vector<std::vector<double>> clearance(n);
+    {
+      rl::Locomotion env(c, world().model, ts, n, 7, src);
+      env.reset();
+      base::ThreadPool pool(1);
+      rl::Physics phys(world().model, c, n, pool, env.field(0).res());
+      for (int e = 0; e < n; ++e) {
+        phys.set_field(e, &env.field(e));
+        phys.set_params(e, float(env.friction(e)), float(env.added_base_mass(e)));
+        phys.reset(e, env.q(e));
+      }
+      const std::vector<double> q0 = robot::anymal_d_default_joint_angles(world().model);
+      std::vector<float> targets(size_t(n) * 12);
+      for (int e = 0; e < n; ++e)
+        for (int j = 0; j < 12; ++j) targets[size_t(e) * 12 + j] = float(q0[j]);
+      for (int k = 0; k < steps; ++k) {
+        phys.step(targets.data());
+        for (int e = 0; e < n; ++e) {
+          force[e].push_back(phys.base_force(e));
+          clearance[e].push_back(lowest_clearance(world().model, env.field(e), phys.q(e), 0));
+        }
+      }
+    }
+    float peak = 0.0f;
+    for (int e = 0; e < n; ++e) {
+      peak = std::max(peak, *std::max_element(force[e].begin(), force[e].end()));
+      // no base force while the base is clear of the ground; the first one as it touches down
+      int first = 0;
+      while (first < steps && force[e][first] <= 1.0f) ++first;
+      ASSERT_LT(first, steps) << "env " << e << ": the base never landed";
+      EXPECT_GT(first, 5) << "env " << e;
+      EXPECT_GT(clearance[e][first - 1], -0.005) << "env " << e;
+      EXPECT_LT(clearance[e][first], 0.05) << "env " << e;  // (a box edge on a bump's flank stands above the heights under its samples)
+    }
+    for (const double threshold : {1.0, 0.5 * double(peak), 2.0 * double(peak)}) {
+      SCOPED_TRACE(threshold);
+      c.base_contact_threshold = threshold;
+      rl::Locomotion env(c, world().model, ts, n, 7, src);
+      env.reset();
+      std::vector<float> a(12 * n, 0.0f);
+      std::vector<int> ended(n, -1);
+      for (int k = 0; k < steps; ++k) {
+        env.step(a.data());
+        for (const rl::EpisodeRecord& r : env.finished()) {
+          if (ended[r.env] != -1) continue;  // a second collapse after the reset
+          ended[r.env] = k;
+          EXPECT_TRUE(r.terminated);
+          EXPECT_FALSE(r.time_out);
+          EXPECT_EQ(r.length, k + 1);
+          EXPECT_TRUE(env.trace(r.env).terminated);
+          EXPECT_FALSE(env.time_outs()[r.env]);
+        }
+        for (int e = 0; e < n; ++e) {
+          if (ended[e] == -1) EXPECT_FALSE(env.dones()[e]);
+        }
+      }
+      for (int e = 0; e < n; ++e) {
+        int first = -1;
+        for (int k = 0; k < steps && first < 0; ++k)
+          if (force[e][k] > threshold) first = k;
+        EXPECT_EQ(ended[e], first) << "env " << e;
+      }
+    }
+  }
+}
+
+// pushes on: at each push the base's world x-y velocity jumps by at most push_vel per axis (the
+// observation after the step, noise off, against the step's own velocity before it), z and the
+// angular velocity unchanged, every push interval within the configured one and the jumps spread
+// over both signs; between pushes and with pushes off, no jump
+TEST(LocomotionRough, PushesJumpTheBaseVelocityAtTheirInterval) {
+  auto run = [](bool push, std::vector<std::array<double, 3>>& jumps, std::vector<int>& gaps) {
+    rl::LocomotionConfig c = quiet_config();
+    c.random_yaw = true;
+    c.randomization.push = push;
+    c.randomization.push_interval_lo = 0.1;  // 5 to 15 policy steps
+    c.randomization.push_interval_hi = 0.3;
+    c.randomization.push_vel = 0.5;
+    const int n = 8;
+    Tasks src({task_on({terrain::TerrainType::Rough, 3})});
+    rl::Locomotion env(c, rough().model, rough().terrain, n, 4, src);
+    env.reset();
+    std::vector<int> last(n, 0);
+    std::vector<float> a(12 * n, 0.0f);
+    for (int k = 1; k <= 80; ++k) {
+      env.step(a.data());
+      for (int e = 0; e < n; ++e) {
+        if (env.dones()[e]) {  // a fall: the observation is the next episode's
+          last[e] = k;
+          continue;
+        }
+        const rl::StepTrace& t = env.trace(e);
+        const float* o = env.observations() + size_t(e) * env.num_obs();
+        std::array<double, 3> d{};
+        bool jumped = false;
+        for (int i = 0; i < 3; ++i) {
+          d[i] = double(o[i]) - double(float(t.lin_vel_b[i]));
+          jumped |= d[i] != 0.0;
+          EXPECT_EQ(o[3 + i], float(t.ang_vel_b[i])) << "env " << e << " step " << k;
+        }
+        if (!jumped) continue;
+        // the jump in the world frame: R d (the base's orientation is that of the step)
+        const float* q = env.q(e);
+        const double w = q[3], x = q[4], y = q[5], z = q[6];
+        const std::array<double, 3> dw = {
+            (1 - 2 * (y * y + z * z)) * d[0] + 2 * (x * y - w * z) * d[1] + 2 * (x * z + w * y) * d[2],
+            2 * (x * y + w * z) * d[0] + (1 - 2 * (x * x + z * z)) * d[1] + 2 * (y * z - w * x) * d[2],
+            2 * (x * z - w * y) * d[0] + 2 * (y * z + w * x) * d[1] + (1 - 2 * (x * x + y * y)) * d[2]};
+        jumps.push_back(dw);
+        gaps.push_back(k - last[e]);
+        last[e] = k;
+      }
+    }
+  };
+  std::vector<std::array<double, 3>> jumps;
+  std::vector<int> gaps;
+  run(true, jumps, gaps);
+  ASSERT_GE(jumps.size(), 8u * 5);
+  double lo = 0, hi = 0;
+  for (const auto& dv : jumps) {
+    EXPECT_LE(std::abs(dv[0]), 0.5 + 1e-5);
+    EXPECT_LE(std::abs(dv[1]), 0.5 + 1e-5);
+    EXPECT_NEAR(dv[2], 0.0, 1e-5);
+    lo = std::min({lo, dv[0], dv[1]}), hi = std::max({hi, dv[0], dv[1]});
+  }
+  EXPECT_LT(lo, -0.35);
+  EXPECT_GT(hi, 0.35);
+  for (int g : gaps) {
+    EXPECT_GE(g, 5);
+    EXPECT_LE(g, 15);
+  }
+  EXPECT_LT(*std::min_element(gaps.begin(), gaps.end()), 8);
+  EXPECT_GT(*std::max_element(gaps.begin(), gaps.end()), 12);
+  jumps.clear();
+  gaps.clear();
+  run(false, jumps, gaps);
+  EXPECT_TRUE(jumps.empty()) << jumps.size() << " jumps with pushes off";
+}
+
+// added mass: each env's draw inside [added_mass_lo, added_mass_hi], the envs' draws differ, and
+// the mass is in the dynamics: standing on zero actions a heavier base sits lower, 10 kg more
+// lower than 10 kg less in every env (the same spawns)
+TEST(LocomotionRough, AddedMassIsDrawnPerEnvAndWeighsOnTheStance) {
+  rl::LocomotionConfig c = quiet_config();
+  c.randomization.friction_lo = c.randomization.friction_hi = 1.0;
+  c.randomization.added_mass_lo = -4.0;
+  c.randomization.added_mass_hi = 3.0;
+  const int n = 32;
+  Tasks src({task(0.0, 0.0)});
+  {
+    rl::Locomotion env(c, world().model, world().terrain, n, 6, src);
+    std::vector<double> mass;
+    for (int e = 0; e < n; ++e) {
+      mass.push_back(env.added_base_mass(e));
+      EXPECT_GE(mass.back(), -4.0) << e;
+      EXPECT_LE(mass.back(), 3.0) << e;
+      EXPECT_EQ(env.friction(e), 1.0) << e;
+    }
+    std::sort(mass.begin(), mass.end());
+    EXPECT_EQ(std::unique(mass.begin(), mass.end()), mass.end());
+    EXPECT_LT(mass.front(), -3.0);
+    EXPECT_GT(mass.back(), 2.0);
+  }
+  auto stand = [&](double added) {
+    rl::LocomotionConfig k = c;
+    k.randomization.added_mass_lo = k.randomization.added_mass_hi = added;
+    rl::Locomotion env(k, world().model, world().terrain, 4, 6, src);
+    for (int e = 0; e < 4; ++e) EXPECT_EQ(env.added_base_mass(e), added);
+    env.reset();
+    std::vector<float> a(12 * 4, 0.0f);
+    for (int s = 0; s < 75; ++s) env.step(a.data());
+    std::vector<double> h;
+    for (int e = 0; e < 4; ++e) h.push_back(env.base_height(e));
+    return h;
+  };
+  const std::vector<double> light = stand(-5.0), plain = stand(0.0), heavy = stand(5.0);
+  for (int e = 0; e < 4; ++e) {
+    EXPECT_LT(plain[e], light[e] - 0.002) << e;
+    EXPECT_LT(heavy[e], plain[e] - 0.002) << e;
+  }
+}
+
+}  // namespace
