@@ -63,7 +63,8 @@ std::vector<PlaySecond> play_run(const std::string& run_dir, const std::string& 
       sum.vx += t.lin_vel_b[0], sum.vy += t.lin_vel_b[1], sum.wz += t.ang_vel_b[2];
       sum.err_vxy += std::hypot(t.command[0] - t.lin_vel_b[0], t.command[1] - t.lin_vel_b[1]);
       sum.err_wz += std::abs(t.command[2] - t.ang_vel_b[2]);
-      sum.height += env.base_height(e);
+      const float* q = env.q(e);
+      sum.height += q[2] - double(env.field(e).height(q[0], q[1]));
       sum.falls += t.terminated;
       ++n;
     }
