@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct EnvBook {
   int task = 0;
   int length = 0;      // policy steps of the current episode
   int push_next = 0;   // episode step of the next push
+  int32_t start = 0;   // the step counter at the episode's start (randomize_episode_lengths), in the padding before command
   double command[3] = {0, 0, 0};
   double last_action[12] = {};
   double last_joint_vel[12] = {};
@@ -121,6 +123,7 @@ struct LocomotionImpl {
   }
 
   std::array<int32_t, 4> sizes() const { return {n, nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))}; }
+  static_assert(offsetof(EnvBook, command) == 16, "EnvBook's start fills the padding: saved states keep their layout");
   double dt() const { return cfg.physics_dt * cfg.decimation; }
   int max_len() const { return int(std::lround(cfg.episode_length_s / dt())); }
 
@@ -141,6 +144,7 @@ struct LocomotionImpl {
       b.command[a] = flip ? -mag : mag;
     }
     b.length = 0;
+    b.start = 0;
     const Randomization& r = cfg.randomization;
     b.push_next = int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
     std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
@@ -370,6 +374,7 @@ void Locomotion::randomize_episode_lengths() {
     const int k = std::min(I.max_len() - 1, int(b.rng.uniform() * I.max_len()));
     b.push_next += k - b.length;
     b.length = k;
+    b.start = k;
     b.partial = 1;
   }
 }
@@ -400,7 +405,7 @@ void Locomotion::step(const float* actions) {
     EpisodeRecord r;
     r.env = e;
     r.task = b.task;
-    r.length = b.length;
+    r.length = b.length - b.start;  // the steps lived, as rsl_rl counts them
     r.terminated = I.term[e];
     r.time_out = I.timeout[e];
     for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k];

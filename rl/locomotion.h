@@ -244,7 +244,7 @@ std::array<double, 3> rotate_to_base(const double* quat_wxyz, const std::array<d
 // what a finished episode was
 struct EpisodeRecord {
   int env = 0, task = 0;
-  int length = 0;                  // policy steps
+  int length = 0;                  // policy steps lived (a partial episode's from its random start)
   bool terminated = false, time_out = false;
   double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
   double full_weight_reward = 0.0; // the curricula's score: env.curriculum_signal's terms at penalty_scale 1 (same clip)

@@ -797,4 +797,53 @@ TEST(LocomotionRough, AddedMassIsDrawnPerEnvAndWeighsOnTheStance) {
   }
 }
 
+// init_at_random_ep_len: the first episodes end (time-outs, marked partial) after a number of
+// steps spread over 1..max, the length each reports is the steps it lived; every later episode
+// is full. Without it every first episode is full too
+TEST(LocomotionRough, RandomEpisodeLengthsSpreadTheFirstEpisodesOnly) {
+  rl::LocomotionConfig c = quiet_config();
+  c.episode_length_s = 1.0;  // 50 policy steps
+  const int n = 64, max_len = 50;
+  Tasks src({task(0.0, 0.0)});
+  for (const bool randomize : {true, false}) {
+    SCOPED_TRACE(randomize);
+    rl::Locomotion env(c, world().model, world().terrain, n, 8, src);
+    env.reset();
+    if (randomize) env.randomize_episode_lengths();
+    std::vector<int> first(n, 0), episodes(n, 0);
+    std::vector<float> a(12 * n, 0.0f);
+    for (int k = 1; k <= 2 * max_len + 10; ++k) {
+      env.step(a.data());
+      for (const rl::EpisodeRecord& r : env.finished()) {
+        EXPECT_TRUE(r.time_out);
+        EXPECT_FALSE(r.terminated);
+        if (episodes[r.env]++ == 0) {
+          first[r.env] = k;
+          EXPECT_EQ(r.partial, randomize);
+          EXPECT_EQ(r.length, k) << "env " << r.env;
+        } else {
+          EXPECT_FALSE(r.partial);
+          EXPECT_EQ(r.length, max_len) << "env " << r.env;
+          EXPECT_EQ(k - first[r.env], max_len * (episodes[r.env] - 1)) << "env " << r.env;
+        }
+      }
+    }
+    for (int e = 0; e < n; ++e) EXPECT_GE(episodes[e], 2) << e;
+    if (!randomize) {
+      for (int e = 0; e < n; ++e) EXPECT_EQ(first[e], max_len) << e;
+      continue;
+    }
+    std::vector<int> sorted = first;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_GE(sorted.front(), 1);
+    EXPECT_LE(sorted.back(), max_len);
+    EXPECT_LE(sorted.front(), 5);
+    EXPECT_GE(sorted.back(), max_len - 5);
+    EXPECT_GE(std::unique(sorted.begin(), sorted.end()) - sorted.begin(), 25);
+    double mean = 0;
+    for (int f : first) mean += f;
+    EXPECT_NEAR(mean / n, 25.5, 6.0);
+  }
+}
+
 }  // namespace

@@ -313,6 +313,42 @@ TEST(TrainLoop, PartialFirstEpisodesAreNotFedToTheCurriculum) {
   EXPECT_GT(fed_short, 0);  // the full episodes after the partial ones are fed
 }
 
+// init_at_random_ep_len: the trainer starts every env's episode counter uniform in [0, 100), so the
+// first time-outs come in the first iterations; the mean episode length it logs is of the steps the
+// episodes lived (rsl_rl's), at most the 8 steps of the iteration. Without it every counter is 0
+// and no episode ends in 8 steps
+TEST(TrainLoop, InitAtRandomEpisodeLengthSpreadsTheFirstEpisodes) {
+  for (const bool randomize : {true, false}) {
+    SCOPED_TRACE(randomize);
+    rl::TrainConfig cfg = tiny();
+    cfg.init_at_random_ep_len = randomize;
+    cfg.num_envs = 64;
+    cfg.env.episode_length_s = 2.0;        // 100 steps
+    cfg.env.base_contact_threshold = 1e9;  // no falls
+    rl::Trainer tr(cfg);
+    std::vector<int> start;
+    for (int e = 0; e < cfg.num_envs; ++e) start.push_back(tr.env().episode_length(e));
+    const rl::IterationStats st = tr.iterate();
+    std::sort(start.begin(), start.end());
+    if (!randomize) {
+      EXPECT_EQ(start.back(), 0);
+      EXPECT_EQ(st.episodes, 0);
+      continue;
+    }
+    EXPECT_GE(start.front(), 0);
+    EXPECT_LT(start.back(), 100);
+    EXPECT_LT(start.front(), 15);
+    EXPECT_GT(start.back(), 85);
+    // the envs whose counter started at 92 or more timed out within the iteration's 8 steps
+    const long due = std::count_if(start.begin(), start.end(), [](int k) { return k >= 92; });
+    EXPECT_GE(std::unique(start.begin(), start.end()) - start.begin(), 30);
+    EXPECT_EQ(st.episodes, due);
+    ASSERT_GT(due, 0);
+    EXPECT_GE(st.mean_episode_length, 1.0);
+    EXPECT_LE(st.mean_episode_length, 8.0);
+  }
+}
+
 // a PLR run resumed from a checkpoint equals the uninterrupted one, open episodes' |GAE| sums and
 // the stage log included
 TEST(TrainLoop, PlrResumeEqualsAnUninterruptedRun) {
