@@ -87,6 +87,7 @@ struct LocomotionImpl {
   Physics phys;
   terrain::HeightScan scan;
   std::vector<double> q_default;
+  std::array<std::array<double, 2>, 4> foot_xy;  // the feet's x-y in the base frame at the default pose
   std::vector<EnvBook> book;
   std::vector<float> obs, rew, targets;
   std::vector<double> rew_full;  // the last step's rewards at penalty_scale 1
@@ -107,6 +108,13 @@ struct LocomotionImpl {
         rew(num_envs), targets(size_t(num_envs) * kNumActions), rew_full(num_envs), done(num_envs), timeout(num_envs),
         term(num_envs), blown(num_envs), blow_ups(num_envs), traces(num_envs) {
     finished.reserve(n);
+    {
+      std::vector<double> q(size_t(m.nq), 0.0), v(size_t(m.nv), 0.0);
+      q[3] = 1.0;
+      std::copy(q_default.begin(), q_default.end(), q.begin() + 7);
+      const FootMotion fm = foot_motion(m, foot_geoms, kin[0], q.data(), v.data());
+      for (int f = 0; f < 4; ++f) foot_xy[f] = {fm.centre[f].x, fm.centre[f].y};
+    }
     for (int e = 0; e < n; ++e) {
       book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
       // start-up randomization: friction, added base mass
@@ -158,8 +166,16 @@ struct LocomotionImpl {
     const double half = terrain->spawn_half_extent(info.terrain);
     const double x = b.rng.uniform(-half, half), y = b.rng.uniform(-half, half);
     const sim::Heightfield& hf = terrain->field(info.terrain);
-    const double z = hf.height(x, y) + robot::anymal_d_spawn_height;
     const double yaw = cfg.random_yaw ? b.rng.uniform(-M_PI, M_PI) : 0.0;
+    // the spawn height above the highest ground under the base and the feet (rough ground would
+    // otherwise hold a foot inside a bump)
+    double ground = hf.height(x, y);
+    const double cy = std::cos(yaw), sy = std::sin(yaw), fr = robot::anymal_d_foot_radius;
+    for (const auto& [fx, fy] : foot_xy) {
+      const double wx = x + cy * fx - sy * fy, wy = y + sy * fx + cy * fy;
+      ground = std::max(ground, double(hf.height_range(wx - fr, wy - fr, wx + fr, wy + fr).hi));
+    }
+    const double z = ground + robot::anymal_d_spawn_height;
     float q[7 + kNumActions] = {float(x), float(y), float(z), float(std::cos(0.5 * yaw)), 0.0f, 0.0f,
                                 float(std::sin(0.5 * yaw))};
     for (int j = 0; j < kNumActions; ++j) q[7 + j] = float(q_default[j]);

@@ -563,6 +563,25 @@ double lowest_clearance(const sim::Model& m, const sim::Heightfield& hf, const f
   return lowest;
 }
 
+// spawned on any terrain at level 3 (random yaw, rough spawns anywhere in their square), no part
+// of the robot is inside the ground
+TEST(LocomotionRough, RobotsSpawnAboveTheSurface) {
+  for (const terrain::TerrainKey key : rough().keys) {
+    SCOPED_TRACE(terrain::terrain_type_name(key.type));
+    Tasks src({task_on(key)});
+    rl::Locomotion env(rl::LocomotionConfig{}, rough().model, rough().terrain, 64, 5, src);
+    env.reset();
+    double lowest = 1e9;
+    for (int e = 0; e < env.num_envs(); ++e) {
+      ASSERT_EQ(&env.field(e), &rough().terrain.field(key));
+      const double c = lowest_clearance(rough().model, env.field(e), env.q(e));
+      EXPECT_GT(c, 0.0) << "env " << e;
+      lowest = std::min(lowest, c);
+    }
+    EXPECT_LT(lowest, 0.2);  // and not dropped from high above
+  }
+}
+
 // the scan (noise off) is base z - field height - 0.5 at 25 x 11 points turned by the base's yaw,
 // clipped to [-1, 1], on the env's own field: at the spawn and after the robot has moved
 TEST(LocomotionRough, HeightScanReadsTheFieldUnderTheScanPoints) {
