@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,6 +40,7 @@ struct EnvBook {
   int task = 0;
   int length = 0;      // policy steps of the current episode
   int push_next = 0;   // episode step of the next push
+  int32_t start = 0;   // the step counter at the episode's start (randomize_episode_lengths), in the padding before command
   double command[3] = {0, 0, 0};
   double last_action[12] = {};
   double last_joint_vel[12] = {};
@@ -85,6 +87,7 @@ struct LocomotionImpl {
   Physics phys;
   terrain::HeightScan scan;
   std::vector<double> q_default;
+  std::array<std::array<double, 2>, 4> foot_xy;  // the feet's x-y in the base frame at the default pose
   std::vector<EnvBook> book;
   std::vector<float> obs, rew, targets;
   std::vector<double> rew_full;  // the last step's rewards at penalty_scale 1
@@ -105,6 +108,13 @@ struct LocomotionImpl {
         rew(num_envs), targets(size_t(num_envs) * kNumActions), rew_full(num_envs), done(num_envs), timeout(num_envs),
         term(num_envs), blown(num_envs), blow_ups(num_envs), traces(num_envs) {
     finished.reserve(n);
+    {
+      std::vector<double> q(size_t(m.nq), 0.0), v(size_t(m.nv), 0.0);
+      q[3] = 1.0;
+      std::copy(q_default.begin(), q_default.end(), q.begin() + 7);
+      const FootMotion fm = foot_motion(m, foot_geoms, kin[0], q.data(), v.data());
+      for (int f = 0; f < 4; ++f) foot_xy[f] = {fm.centre[f].x, fm.centre[f].y};
+    }
     for (int e = 0; e < n; ++e) {
       book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
       // start-up randomization: friction, added base mass
@@ -121,6 +131,7 @@ struct LocomotionImpl {
   }
 
   std::array<int32_t, 4> sizes() const { return {n, nobs, kNumRewardTerms, int32_t(sizeof(EnvBook))}; }
+  static_assert(offsetof(EnvBook, command) == 16, "EnvBook's start fills the padding: saved states keep their layout");
   double dt() const { return cfg.physics_dt * cfg.decimation; }
   int max_len() const { return int(std::lround(cfg.episode_length_s / dt())); }
 
@@ -141,6 +152,7 @@ struct LocomotionImpl {
       b.command[a] = flip ? -mag : mag;
     }
     b.length = 0;
+    b.start = 0;
     const Randomization& r = cfg.randomization;
     b.push_next = int(std::lround(b.rng.uniform(r.push_interval_lo, r.push_interval_hi) / dt()));
     std::fill(std::begin(b.last_action), std::end(b.last_action), 0.0);
@@ -154,8 +166,16 @@ struct LocomotionImpl {
     const double half = terrain->spawn_half_extent(info.terrain);
     const double x = b.rng.uniform(-half, half), y = b.rng.uniform(-half, half);
     const sim::Heightfield& hf = terrain->field(info.terrain);
-    const double z = hf.height(x, y) + robot::anymal_d_spawn_height;
     const double yaw = cfg.random_yaw ? b.rng.uniform(-M_PI, M_PI) : 0.0;
+    // the spawn height above the highest ground under the base and the feet (rough ground would
+    // otherwise hold a foot inside a bump)
+    double ground = hf.height(x, y);
+    const double cy = std::cos(yaw), sy = std::sin(yaw), fr = robot::anymal_d_foot_radius;
+    for (const auto& [fx, fy] : foot_xy) {
+      const double wx = x + cy * fx - sy * fy, wy = y + sy * fx + cy * fy;
+      ground = std::max(ground, double(hf.height_range(wx - fr, wy - fr, wx + fr, wy + fr).hi));
+    }
+    const double z = ground + robot::anymal_d_spawn_height;
     float q[7 + kNumActions] = {float(x), float(y), float(z), float(std::cos(0.5 * yaw)), 0.0f, 0.0f,
                                 float(std::sin(0.5 * yaw))};
     for (int j = 0; j < kNumActions; ++j) q[7 + j] = float(q_default[j]);
@@ -331,7 +351,19 @@ std::string Locomotion::blow_up_cause(int env) const {
 }
 int Locomotion::task(int env) const { return impl_->book.at(env).task; }
 int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
-double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
+double Locomotion::base_height(int env) const { return q(env)[2]; }
+
+const float* Locomotion::q(int env) const {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("Locomotion::q: env " + std::to_string(env));
+  return impl_->phys.q(env);
+}
+const float* Locomotion::v(int env) const {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("Locomotion::v: env " + std::to_string(env));
+  return impl_->phys.v(env);
+}
+double Locomotion::friction(int env) const { return impl_->phys.params(env)[0]; }
+double Locomotion::added_base_mass(int env) const { return impl_->phys.params(env)[1]; }
+const sim::Heightfield& Locomotion::field(int env) const { return *impl_->phys.field(env); }
 
 void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) {
   if (env < 0 || env >= impl_->n) throw std::out_of_range("set_base_velocity: env " + std::to_string(env));
@@ -361,6 +393,7 @@ void Locomotion::randomize_episode_lengths() {
     const int k = std::min(I.max_len() - 1, int(b.rng.uniform() * I.max_len()));
     b.push_next += k - b.length;
     b.length = k;
+    b.start = k;
     b.partial = 1;
   }
 }
@@ -391,7 +424,7 @@ void Locomotion::step(const float* actions) {
     EpisodeRecord r;
     r.env = e;
     r.task = b.task;
-    r.length = b.length;
+    r.length = b.length - b.start;  // the steps lived, as rsl_rl counts them
     r.terminated = I.term[e];
     r.time_out = I.timeout[e];
     for (int k = 0; k < kNumRewardTerms; ++k) r.terms[k] = b.sums[k];

@@ -244,7 +244,7 @@ std::array<double, 3> rotate_to_base(const double* quat_wxyz, const std::array<d
 // what a finished episode was
 struct EpisodeRecord {
   int env = 0, task = 0;
-  int length = 0;                  // policy steps
+  int length = 0;                  // policy steps lived (a partial episode's from its random start)
   bool terminated = false, time_out = false;
   double reward = 0.0;             // sum of the step rewards as PPO got them (clipped if only_positive_rewards)
   double full_weight_reward = 0.0; // the curricula's score: env.curriculum_signal's terms at penalty_scale 1 (same clip)
@@ -310,8 +310,17 @@ class Locomotion {
   const StepTrace& trace(int env) const;
   int task(int env) const;
   int episode_length(int env) const;
-  // base height and joint state of env (play)
+  // base height of env in the world (q[2]; on uneven ground not the height above it)
   double base_height(int env) const;
+  // env's generalized position (nq = 19: base position, quaternion w x y z, 12 joints) and velocity
+  // (nv = 18: base linear in the world, angular in the base frame, 12 joints)
+  const float* q(int env) const;
+  const float* v(int env) const;
+  // env's start-up randomization as drawn: friction coefficient and added base mass (kg)
+  double friction(int env) const;
+  double added_base_mass(int env) const;
+  // the field env stands on
+  const sim::Heightfield& field(int env) const;
 
   // overwrite one env's base linear velocity (world frame), e.g. a push from a test or a tool
   void set_base_velocity(int env, const std::array<double, 3>& v_world);
