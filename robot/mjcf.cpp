@@ -342,12 +342,27 @@ std::string to_mjcf(const sim::Model& m, const MjcfOptions& o) {
     zrange = *std::max_element(hh.begin(), hh.end()) - zmin;
     write_hfield_asset(o.heightfield, zrange, out);
   }
+  // a checker of 1 m squares (texrepeat 0.5 per metre of MuJoCo's 2 x 2 checker) on the ground
+  const std::string material = o.visual ? " material=\"herd_ground\"" : "";
+  if (o.visual)
+    out += "  <asset>\n"
+           "    <texture name=\"herd_sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.7 0.85\" "
+           "rgb2=\"0.1 0.12 0.15\" width=\"256\" height=\"1536\"/>\n"
+           "    <texture name=\"herd_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.42 0.45 0.48\" "
+           "rgb2=\"0.3 0.33 0.36\" width=\"256\" height=\"256\" mark=\"edge\" markrgb=\"0.2 0.22 0.24\"/>\n"
+           "    <material name=\"herd_ground\" texture=\"herd_grid\" texrepeat=\"0.5 0.5\" texuniform=\"true\" "
+           "reflectance=\"0.05\"/>\n"
+           "  </asset>\n";
   out += "  <worldbody>\n";
-  if (o.floor) out += "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"1\"/>\n";
+  if (o.visual)
+    out += "    <light name=\"herd_sun\" directional=\"true\" castshadow=\"true\" pos=\"0 0 10\" "
+           "dir=\"-0.3 0.2 -1\" diffuse=\"0.7 0.7 0.7\" specular=\"0.1 0.1 0.1\"/>\n";
+  if (o.floor)
+    out += "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" contype=\"1\" conaffinity=\"1\"" + material + "/>\n";
   if (o.heightfield_enabled) {
     double pos[3] = {o.heightfield.center_x, o.heightfield.center_y, zmin};
     out += "    <geom name=\"terrain\" type=\"hfield\" hfield=\"terrain\" pos=\"" + nums(pos, 3) +
-           "\" contype=\"1\" conaffinity=\"1\"/>\n";
+           "\" contype=\"1\" conaffinity=\"1\"" + material + "/>\n";
   }
   write_body(m, o, children, geoms, 0, 2, out);
   out += "  </worldbody>\n</mujoco>\n";

@@ -41,6 +41,9 @@ struct MjcfOptions {
   bool floor = false;                              // a ground plane at z = 0
   bool heightfield_enabled = false;                // write `heightfield` as a static hfield geom
   MjcfHeightfield heightfield;
+  // for rendering only (no effect on the physics): a skybox, a checker material "herd_ground" on
+  // the terrain and floor (1 m squares, world-aligned) and a directional light "herd_sun"
+  bool visual = false;
 };
 
 // The MJCF of `model`: a free joint on the base, nested bodies with pos/quat, <inertial> with the

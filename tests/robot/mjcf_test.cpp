@@ -454,3 +454,36 @@ TEST(Mjcf, FloorContactsAndNoSelfCollision) {
     }
   }
 }
+
+// the visual extras: a skybox, the ground material on the terrain and floor, a light; the physics
+// (bodies, joints, geoms' collision flags, options) is that of the file without them
+TEST(Mjcf, VisualExtrasLeaveThePhysicsAlone) {
+  sim::Model m = test_robot();
+  robot::MjcfOptions o;
+  o.floor = true;
+  o.heightfield_enabled = true;
+  o.heightfield.nrow = 3;
+  o.heightfield.ncol = 3;
+  o.heightfield.height.assign(9, 0.25);
+  auto plain = load_xml_string(robot::to_mjcf(m, o));
+  o.visual = true;
+  auto vis = load_xml_string(robot::to_mjcf(m, o));
+  EXPECT_EQ(plain->ntex, 0);
+  EXPECT_EQ(plain->nlight, 0);
+  EXPECT_EQ(vis->ntex, 2);
+  EXPECT_EQ(vis->nlight, 1);
+  ASSERT_EQ(vis->nmat, 1);
+  EXPECT_EQ(mj_name2id(vis.get(), mjOBJ_LIGHT, "herd_sun"), 0);
+  for (const char* g : {"terrain", "floor"})
+    EXPECT_EQ(vis->geom_matid[mj_name2id(vis.get(), mjOBJ_GEOM, g)], mj_name2id(vis.get(), mjOBJ_MATERIAL, "herd_ground")) << g;
+  ASSERT_EQ(vis->ngeom, plain->ngeom);
+  EXPECT_EQ(vis->nbody, plain->nbody);
+  EXPECT_EQ(vis->njnt, plain->njnt);
+  for (int g = 0; g < vis->ngeom; ++g) {
+    EXPECT_EQ(vis->geom_type[g], plain->geom_type[g]) << g;
+    EXPECT_EQ(vis->geom_contype[g], plain->geom_contype[g]) << g;
+    EXPECT_EQ(vis->geom_conaffinity[g], plain->geom_conaffinity[g]) << g;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(vis->geom_friction[3 * g + k], plain->geom_friction[3 * g + k]) << g;
+  }
+  EXPECT_EQ(vis->opt.timestep, plain->opt.timestep);
+}
