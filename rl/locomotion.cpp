@@ -327,6 +327,12 @@ int Locomotion::task(int env) const { return impl_->book.at(env).task; }
 int Locomotion::episode_length(int env) const { return impl_->book.at(env).length; }
 double Locomotion::base_height(int env) const { return impl_->phys.q(env)[2]; }
 
+std::vector<double> Locomotion::q(int env) const {
+  if (env < 0 || env >= impl_->n) throw std::out_of_range("q: env " + std::to_string(env));
+  const float* q = impl_->phys.q(env);
+  return std::vector<double>(q, q + impl_->phys.nq());
+}
+
 void Locomotion::set_base_velocity(int env, const std::array<double, 3>& v) {
   if (env < 0 || env >= impl_->n) throw std::out_of_range("set_base_velocity: env " + std::to_string(env));
   impl_->phys.set_base_velocity(env, {float(v[0]), float(v[1]), float(v[2])});

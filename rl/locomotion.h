@@ -307,6 +307,8 @@ class Locomotion {
   int episode_length(int env) const;
   // base height and joint state of env (play)
   double base_height(int env) const;
+  // env's generalized position (nq: base position, quaternion w x y z, joints)
+  std::vector<double> q(int env) const;
 
   // overwrite one env's base linear velocity (world frame), e.g. a push from a test or a tool
   void set_base_velocity(int env, const std::array<double, 3>& v_world);

@@ -36,9 +36,11 @@ void print_row(std::ostream& out, const PlaySecond& s, int num_envs) {
 std::vector<PlaySecond> play_run(const std::string& run_dir, const std::string& ckpt, const PlayOptions& o) {
   if (o.num_envs < 1) throw std::invalid_argument("play: num_envs must be >= 1, not " + std::to_string(o.num_envs));
   if (!(o.seconds > 0)) throw std::invalid_argument("play: seconds must be > 0");
+  if (o.steps < 0) throw std::invalid_argument("play: steps must be >= 0, not " + std::to_string(o.steps));
   const TrainConfig cfg = load_inference_config(run_dir);
-  const terrain::TerrainKey key =
-      terrain::normalize({terrain::parse_terrain_type(cfg.tasks.terrain.front()), cfg.tasks.terrain_level});
+  const terrain::TerrainKey key = terrain::normalize(
+      o.terrain ? *o.terrain
+                : terrain::TerrainKey{terrain::parse_terrain_type(cfg.tasks.terrain.front()), cfg.tasks.terrain_level});
   FixedCommandSource source(o.command, key);
   const terrain::TerrainSet terrain(terrain::LayoutParams{}, {key}, cfg.seed);
   const sim::Model model = robot::load_anymal_d();
@@ -48,16 +50,19 @@ std::vector<PlaySecond> play_run(const std::string& run_dir, const std::string& 
   const std::array<double, 3>& cmd = o.command;
   if (o.out)
     *o.out << fmt::format("policy {}, {} envs, command vx {:.2f} vy {:.2f} wz {:.2f}\n", ckpt, o.num_envs, cmd[0], cmd[1], cmd[2])
+           << fmt::format("terrain {} level {}\n", terrain::terrain_type_name(key.type), key.level)
            << fmt::format("{:>6} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>6}\n", "t [s]", "vx", "vy", "wz", "|e_vxy|",
                           "|e_wz|", "height", "falls", "alive");
   env.reset();
+  if (o.observer) o.observer->begin(model, terrain.field(key), key, env.policy_dt());
   const int per_second = int(std::lround(1.0 / env.policy_dt()));
-  const int steps = int(std::lround(o.seconds / env.policy_dt()));
+  const int steps = o.steps > 0 ? o.steps : int(std::lround(o.seconds / env.policy_dt()));
   std::vector<PlaySecond> seconds;
   PlaySecond sum;
   long n = 0;
   for (int k = 1; k <= steps; ++k) {
     env.step(ppo->act_inference(env.observations(), o.num_envs));
+    if (o.observer) o.observer->frame({k, k * env.policy_dt(), env.q(0), env.trace(0)});
     for (int e = 0; e < o.num_envs; ++e) {
       const rl::StepTrace& t = env.trace(e);
       sum.vx += t.lin_vel_b[0], sum.vy += t.lin_vel_b[1], sum.wz += t.ang_vel_b[2];

@@ -1,9 +1,10 @@
-// `herd play`: a trained policy on one fixed command (legged_gym's play.py without a viewer): N envs
-// side by side on the run's first terrain with the mean action, observation noise and pushes off;
-// the tracking statistics of every simulated second.
+// `herd play`: a trained policy on one fixed command (legged_gym's play.py): N envs side by side on
+// the run's first terrain (or a chosen one) with the mean action, observation noise and pushes off;
+// the tracking statistics of every simulated second, and env 0's states for an observer (a video).
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -24,12 +25,34 @@ class FixedCommandSource : public rl::TaskSource {
   rl::TaskInfo info_;
 };
 
+// env 0 after one policy step
+struct PlayFrame {
+  int step = 0;           // 1 after the first policy step
+  double t = 0.0;         // s
+  std::vector<double> q;  // generalized position (nq)
+  rl::StepTrace trace;    // command, base velocity (base frame), termination
+};
+
+// sees env 0 of a play (herd play --video renders it)
+class PlayObserver {
+ public:
+  virtual ~PlayObserver() = default;
+  // before the first step: the robot, the terrain field played on and the policy period (s)
+  virtual void begin(const sim::Model& model, const sim::Heightfield& field, terrain::TerrainKey key,
+                     double policy_dt) = 0;
+  virtual void frame(const PlayFrame& f) = 0;
+};
+
 struct PlayOptions {
   std::array<double, 3> command{};  // vx, vy (m/s), wz (rad/s)
   int num_envs = 16;
   double seconds = 10.0;            // simulated
+  int steps = 0;                    // policy steps; > 0 replaces seconds (a video's length)
   uint64_t seed = 1;                // spawns
   std::ostream* out = nullptr;      // the table, one row per second (nullptr: silent)
+  // the ground (default: the run's first terrain type at its terrain level)
+  std::optional<terrain::TerrainKey> terrain;
+  PlayObserver* observer = nullptr;  // env 0 after every policy step (nullptr: none)
 };
 
 // means over the envs and policy steps of one simulated second (the last one may be shorter)
