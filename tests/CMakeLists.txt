@@ -19,7 +19,7 @@ add_test(NAME include_rule COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -
 # every tests/<module>/**/<name>_test.cpp is one executable, named <module>_<path>_<name>;
 # tests may use every module (and MuJoCo, the reference)
 set(HERD_TEST_LIBS mujoco::mujoco nlohmann_json::nlohmann_json fmt::fmt yaml-cpp PNG::PNG herd_eigen)
-foreach(lib herd_base herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_runner herd_tools_support)
+foreach(lib herd_base herd_sim herd_robot herd_terrain herd_curriculum herd_rl herd_runner herd_tools_support herd_tools_video)
   if(TARGET ${lib})
     list(APPEND HERD_TEST_LIBS ${lib})
   endif()

@@ -13,10 +13,18 @@ endforeach()
 target_link_libraries(herd_tools_support PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
                       PNG::PNG mujoco::mujoco Threads::Threads)
 
+# tools/video/*.cpp: MuJoCo's renderer in an offscreen EGL context and the ffmpeg encoder; only the
+# herd CLI and the tests link it (no module library links MuJoCo or OpenGL)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+file(GLOB HERD_TOOLS_VIDEO CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/video/*.cpp)
+add_library(herd_tools_video STATIC ${HERD_TOOLS_VIDEO})
+target_include_directories(herd_tools_video PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(herd_tools_video PUBLIC herd_tools_support mujoco::mujoco OpenGL::EGL)
+
 file(GLOB HERD_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(herd ${HERD_TOOLS_SOURCES})
 target_include_directories(herd PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(herd PRIVATE herd_tools_support)
+target_link_libraries(herd PRIVATE herd_tools_support herd_tools_video)
 
 # Google Benchmark executables: tools/bench/<name>.cpp -> herd_bench_<name>
 find_package(benchmark REQUIRED)

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/herd_run.h"
+#include "tests/support/video_probe.h"
 
 namespace {
 
@@ -70,4 +71,35 @@ TEST(CmdRollout, OverridesApplyAndUnknownKeyIsNamed) {
   const HerdRun action = herd("rollout --terrain flat --envs 1 --seconds 0.04 --action dance");
   EXPECT_NE(action.status, 0);
   EXPECT_NE(action.out.find("dance"), std::string::npos) << action.out;
+}
+
+TEST(CmdRolloutVideo, TwentyStepsBecomeTwentyFrames) {
+  if (!test_support::have_ffmpeg()) GTEST_SKIP() << "ffmpeg / ffprobe are not installed (Debian package ffmpeg)";
+  const std::string dir = testing::TempDir() + "/herd_rollout_video";
+  test_support::shell("rm -rf '" + dir + "'");
+  const HerdRun r = herd("rollout --terrain stairs_up --level 1 --envs 2 --env 1 --action random --video --video_length 20 "
+                         "--video_dir " + dir, false);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(lines(r.out).size(), 20u);  // the JSON lines are unchanged: one per policy step
+  const std::string path = dir + "/stairs_up_level1_random_seed1_env1.mp4";
+  const test_support::VideoInfo info = test_support::probe_video(path);
+  EXPECT_EQ(info.frames, 20) << path;
+  EXPECT_EQ(info.width, 1280);
+  EXPECT_EQ(info.height, 720);
+  const test_support::Image img = test_support::video_frame(path, 10, dir + "/frame.png");
+  ASSERT_EQ(img.width, 1280);
+  EXPECT_GT(test_support::grey_variance(img), 100.0);
+  EXPECT_GT(test_support::red_pixels(img, 440, 220, 840, 500), 5000);
+}
+
+TEST(CmdRolloutVideo, LengthFlagsAreChecked) {
+  const HerdRun both = herd("rollout --terrain flat --video --seconds 1");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.out.find("--seconds and --video"), std::string::npos) << both.out;
+  const HerdRun alone = herd("rollout --terrain flat --video_length 5");
+  EXPECT_NE(alone.status, 0);
+  EXPECT_NE(alone.out.find("--video_length needs --video"), std::string::npos) << alone.out;
+  const HerdRun zero = herd("rollout --terrain flat --video --video_length 0");
+  EXPECT_NE(zero.status, 0);
+  EXPECT_NE(zero.out.find("--video_length 0"), std::string::npos) << zero.out;
 }
