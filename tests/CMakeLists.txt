@@ -9,7 +9,8 @@ function(herd_test)
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE HERD_SHARED_DIR="${HERD_SHARED_DIR}"
-                             HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HERD_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                             HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HERD_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                             HERD_PROTOC="$<TARGET_FILE:protobuf::protoc>")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HERD_BIN=$<TARGET_FILE:herd>")
 endfunction()
 

@@ -179,6 +179,7 @@ void visit(V& v, TrainConfig& c) {
   v.field("num_threads", c.num_threads);
   v.field("init_at_random_ep_len", c.init_at_random_ep_len);
   v.field("max_blown_up_share", c.max_blown_up_share);
+  v.field("logger", c.logger);
   v.section("env", [&] { visit(v, c.env); });
   v.section("tasks", [&] {
     v.section("vx", [&] { visit(v, c.tasks.vx); });
@@ -472,6 +473,7 @@ void validate(const TrainConfig& c) {
   req(!c.experiment_name.empty() && c.experiment_name.find('/') == std::string::npos, "experiment_name",
       "'" + c.experiment_name + "'", "must be a non-empty name without '/'");
   req(c.run_name.find('/') == std::string::npos, "run_name", "'" + c.run_name + "'", "must not contain '/'");
+  req(c.logger == "tensorboard" || c.logger == "none", "logger", "'" + c.logger + "'", "must be tensorboard or none");
   req(c.num_envs >= 1, "num_envs", std::to_string(c.num_envs), "must be >= 1");
   req(c.max_iterations >= 0, "max_iterations", std::to_string(c.max_iterations), "must be >= 0");
   req(c.save_interval >= 1, "save_interval", std::to_string(c.save_interval), "must be >= 1");

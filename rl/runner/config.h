@@ -48,6 +48,9 @@ struct TrainConfig {
   bool init_at_random_ep_len = true;
   // training stops when more than this share of the envs blow up in one iteration (rl::Locomotion::blown_up)
   double max_blown_up_share = 0.01;
+  // rsl_rl's logger key: "tensorboard" writes TensorBoard event files beside metrics.csv, "none" only
+  // the CSV / JSONL metrics
+  std::string logger = "tensorboard";
   rl::LocomotionConfig env;
   TaskSpaceSpec tasks;
   curriculum::CurriculumConfig curriculum;

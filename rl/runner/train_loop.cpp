@@ -15,6 +15,7 @@
 #include "base/sections.h"
 #include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
+#include "rl/runner/tensorboard.h"
 #include "robot/anymal_d.h"
 #include "terrain/generators.h"
 
@@ -369,11 +370,14 @@ fs::path create_run_folder(const TrainOptions& opt) {
   return dir;
 }
 
-// metrics.csv and metrics.jsonl of a run folder: rsl_rl's tags, one row per iteration
+// metrics.csv and metrics.jsonl of a run folder, and its TensorBoard event file unless logger is
+// none: rsl_rl's tags, one row (one step) per iteration; a value the CSV leaves empty is not logged
 class MetricsFiles {
  public:
-  explicit MetricsFiles(const fs::path& dir) : csv_(dir / "metrics.csv"), jsonl_(dir / "metrics.jsonl"), tags_(metric_tags()) {
+  MetricsFiles(const fs::path& dir, const std::string& logger)
+      : csv_(dir / "metrics.csv"), jsonl_(dir / "metrics.jsonl"), tags_(metric_tags()) {
     if (!csv_ || !jsonl_) throw std::runtime_error("cannot write the metrics files in " + dir.string());
+    if (logger == "tensorboard") events_.emplace(dir.string());
     csv_ << "iteration";
     for (const auto& t : tags_) csv_ << "," << t;
     csv_ << "\n";
@@ -388,14 +392,17 @@ class MetricsFiles {
       csv_ << ",";
       if (vals[i]) csv_ << base::num_float(*vals[i]);
       j[tags_[i]] = vals[i] ? nlohmann::json(*vals[i]) : nlohmann::json(nullptr);
+      if (events_ && vals[i]) events_->add_scalar(tags_[i], *vals[i], s.iteration);
     }
     csv_ << "\n" << std::flush;
     jsonl_ << j.dump() << "\n" << std::flush;
+    if (events_) events_->flush();
   }
 
  private:
   std::ofstream csv_, jsonl_;
   std::vector<std::string> tags_;
+  std::optional<EventFileWriter> events_;
 };
 
 }  // namespace
@@ -415,7 +422,7 @@ std::string train(const TrainOptions& opt) {
   const fs::path dir = create_run_folder(opt);
   tr.stage_log().open(dir.string());
   write_run_config(dir.string(), cfg, resume_from);
-  MetricsFiles metrics(dir);
+  MetricsFiles metrics(dir, cfg.logger);
 
   const int64_t first = tr.iteration(), last = first + cfg.max_iterations;
   const auto start = std::chrono::steady_clock::now();
