@@ -73,8 +73,9 @@ find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(mujoco REQUIRED)  # its imported target names /usr/include/libqhull_r: libqhull-dev
-find_package(Protobuf REQUIRED)  # TensorBoard event messages (rl/runner)
+find_package(Protobuf REQUIRED)  # TensorBoard event messages (rl/runner), ONNX's protobuf classes
 find_package(Boost REQUIRED)     # Boost.CRC: TFRecord's CRC-32C
+find_package(ONNX REQUIRED)      # libonnx-dev: the ONNX model classes and checker (herd export)
 
 # Eigen as a SYSTEM include: its AVX-512 PacketMath warns under -Wall
 get_target_property(HERD_EIGEN_INC Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

@@ -2,16 +2,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# herd_test(NAME name SOURCES a.cpp ... LIBS lib ...): one gtest executable registered with ctest
+# where the fixture onnxruntime_node_setup installs the export tests' ONNX runtime
+set(HERD_ONNXRUNTIME_DIR ${CMAKE_BINARY_DIR}/onnxruntime-node)
+
+# herd_test(NAME name SOURCES a.cpp ... LIBS lib ... [PROPERTIES p v ...]): one gtest executable
+# registered with ctest
 function(herd_test)
-  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${T_NAME} PRIVATE HERD_SHARED_DIR="${HERD_SHARED_DIR}"
                              HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" HERD_BINARY_DIR="${CMAKE_BINARY_DIR}"
-                             HERD_PROTOC="$<TARGET_FILE:protobuf::protoc>")
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HERD_BIN=$<TARGET_FILE:herd>")
+                             HERD_PROTOC="$<TARGET_FILE:protobuf::protoc>" HERD_ONNXRUNTIME_DIR="${HERD_ONNXRUNTIME_DIR}")
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${T_PROPERTIES} ENVIRONMENT "HERD_BIN=$<TARGET_FILE:herd>")
 endfunction()
 
 # the include rule of README "Modules and the include rule"
@@ -31,12 +35,22 @@ foreach(module base sim robot terrain curriculum rl tools)
     file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${src}")
     string(REGEX REPLACE "_test\\.cpp$" "" name "${rel}")
     string(REPLACE "/" "_" name "${name}")
-    herd_test(NAME ${name} SOURCES ${src} LIBS ${HERD_TEST_LIBS})
+    set(props "")
+    if(name STREQUAL "rl_runner_export")
+      # the ONNX runtime of the export tests, installed once into the build tree
+      set(props FIXTURES_REQUIRED onnxruntime_node)
+    endif()
+    herd_test(NAME ${name} SOURCES ${src} LIBS ${HERD_TEST_LIBS} PROPERTIES ${props})
     if(TARGET herd)
       add_dependencies(${name} herd)  # tests of the CLI run the built herd (HERD_BIN)
     endif()
   endforeach()
 endforeach()
+
+# onnxruntime-node from the npm registry for rl_runner_export, cached under the build tree (its tests
+# skip, naming the reason, when it cannot be installed)
+add_test(NAME onnxruntime_node_setup COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/support/install_onnxruntime_node.sh ${HERD_ONNXRUNTIME_DIR})
+set_tests_properties(onnxruntime_node_setup PROPERTIES FIXTURES_SETUP onnxruntime_node)
 
 # the checker must name every planted violation of a fixture tree and accept its allowed includes
 add_test(NAME include_rule_detects COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/include_rule

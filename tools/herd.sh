@@ -15,11 +15,13 @@ packages=(build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libsundials-dev libmujoco-dev libqhull-dev libgtest-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdnnl-dev python3-matplotlib
-  libprotobuf-dev protobuf-compiler libboost-dev)
+  libprotobuf-dev protobuf-compiler libboost-dev libonnx-dev nodejs npm)
 
 install_missing() {
   local missing=()
   for p in "${packages[@]}"; do
+    # node and npm from another source count (NodeSource's nodejs provides npm and conflicts with Debian's)
+    case "$p" in nodejs) command -v node >/dev/null 2>&1 && continue ;; npm) command -v npm >/dev/null 2>&1 && continue ;; esac
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0

@@ -1,6 +1,6 @@
 # rl/runner: the training runner (config, training loop, stage log, evaluation, experiment grid,
-# simulator rollout, TensorBoard event files); uses sim, robot, terrain, rl, rl/ppo and curriculum;
-# no MuJoCo
+# simulator rollout, TensorBoard event files, ONNX export); uses sim, robot, terrain, rl, rl/ppo and
+# curriculum; no MuJoCo
 
 # the Event / Summary messages of the TensorBoard event files, generated under the build tree as
 # rl/runner/tensorboard_event.pb.{h,cc}
@@ -19,7 +19,7 @@ target_include_directories(herd_runner PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(herd_runner SYSTEM PRIVATE ${HERD_TB_GEN})
 target_link_libraries(herd_runner PUBLIC herd_rl herd_curriculum herd_terrain herd_robot herd_sim
                       yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
-target_link_libraries(herd_runner PRIVATE protobuf::libprotobuf Boost::headers)
+target_link_libraries(herd_runner PRIVATE protobuf::libprotobuf Boost::headers onnx)
 # config.cpp and experiment.cpp find the task configs (rl/tasks/*.yaml) and tools/plot_experiment.py
 # under the source tree
 target_compile_definitions(herd_runner PRIVATE HERD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
