@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -86,9 +87,11 @@ Samples herd_samples(const std::string& dir, const std::string& ckpt) {
 }
 
 // onnxruntime-node's actions for the samples' observations
+// (files named after the test: ctest runs tests in parallel)
 std::vector<float> onnxruntime_actions(const std::string& ort_dir, const std::string& model, const Samples& s,
-                                       std::string* session) {
-  const std::string obs_file = testing::TempDir() + "/herd_export_obs.bin", out_file = testing::TempDir() + "/herd_export_actions.bin";
+                                       const std::string& name, std::string* session) {
+  const std::string obs_file = testing::TempDir() + "/herd_export_obs_" + name + ".bin",
+                    out_file = testing::TempDir() + "/herd_export_actions_" + name + ".bin";
   std::ofstream(obs_file, std::ios::binary).write(reinterpret_cast<const char*>(s.obs.data()), std::streamsize(s.obs.size() * 4));
   fs::remove(out_file);
   const test_support::HerdRun r = test_support::shell("NODE_PATH='" + ort_dir + "/node_modules' node '" HERD_SOURCE_DIR
@@ -114,13 +117,14 @@ void expect_onnxruntime_matches_herd(const std::vector<std::string>& overrides, 
   const Samples s = herd_samples(dir, ckpt);
   ASSERT_EQ(s.obs.size(), size_t(1000) * size_t(s.num_obs));
   std::string session;
-  const std::vector<float> a = onnxruntime_actions(ort, r.onnx_path, s, &session);
+  const std::vector<float> a = onnxruntime_actions(ort, r.onnx_path, s, name, &session);
   EXPECT_NE(session.find(R"({"inputs":["obs"],"outputs":["actions"],"dims":[1000,12]})"), std::string::npos) << session;
   double worst = 0, largest = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     worst = std::max(worst, double(std::abs(a[i] - s.actions[i])));
     largest = std::max(largest, double(std::abs(s.actions[i])));
   }
+  std::printf("max |onnxruntime - herd| = %.3g over %zu actions (largest |action| %.3g)\n", worst, a.size(), largest);
   EXPECT_LE(worst, 1e-5) << "largest |action| " << largest;
   EXPECT_GT(largest, 0.01);  // the policy is not a constant zero
 }
