@@ -83,7 +83,7 @@ target_include_directories(herd_eigen SYSTEM INTERFACE ${HERD_EIGEN_INC})
 set(HERD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder beside the checkout")
 
 # modules, bottom-up; see README "Modules and the include rule"
-foreach(module base sim robot terrain curriculum rl rl/runner tools)
+foreach(module base sim robot terrain curriculum rl rl/runner mpi tools)
   if(EXISTS "${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

@@ -142,6 +142,8 @@ class SectionReader {
   Section next(std::string_view name);
   // refuses sections or bytes left after the last section read
   void finish() const;
+  // true when every section the header counts has been read (a blob may end before optional ones)
+  bool at_end() const { return read_ == count_; }
   [[noreturn]] void fail(const std::string& what) const;  // "<where>: <what>"
   const std::string& where() const { return where_; }
 

@@ -8,10 +8,11 @@ set(allowed_curriculum base curriculum)
 set(allowed_rl         base sim robot terrain rl)
 set(allowed_rl_ppo     base rl)  # PPO knows nothing of the simulator
 set(allowed_rl_runner  base sim robot terrain curriculum rl rl/runner)  # the runner wires rl and curriculum
-set(herd_modules base sim robot terrain curriculum rl rl/runner tools)
+set(allowed_mpi        base mpi)  # base::Comm over MPI; only tools/ (and tests/) include it
+set(herd_modules base sim robot terrain curriculum rl rl/runner mpi tools)
 
 set(violations "")
-foreach(module base sim robot terrain curriculum rl)
+foreach(module base sim robot terrain curriculum rl mpi)
   file(GLOB_RECURSE files "${ROOT}/${module}/*.h" "${ROOT}/${module}/*.cpp")
   foreach(f ${files})
     file(RELATIVE_PATH rel "${ROOT}" "${f}")

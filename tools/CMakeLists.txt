@@ -16,7 +16,7 @@ target_link_libraries(herd_tools_support PUBLIC CLI11::CLI11 nlohmann_json::nloh
 file(GLOB HERD_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(herd ${HERD_TOOLS_SOURCES})
 target_include_directories(herd PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(herd PRIVATE herd_tools_support)
+target_link_libraries(herd PRIVATE herd_tools_support herd_mpi)
 
 # Google Benchmark executables: tools/bench/<name>.cpp -> herd_bench_<name>
 find_package(benchmark REQUIRED)

@@ -14,7 +14,8 @@ build="${HERD_BUILD_DIR:-$root/build/release}"
 packages=(build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libsundials-dev libmujoco-dev libqhull-dev libgtest-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdnnl-dev python3-matplotlib)
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdnnl-dev libopenmpi-dev openmpi-bin
+  python3-matplotlib)
 
 install_missing() {
   local missing=()
