@@ -48,6 +48,22 @@ class Pcg32 {
   // +1 or -1 with probability 1/2 each
   double sign() { return ((*this)() & 1u) ? 1.0 : -1.0; }
 
+  // as delta calls of operator(), in O(log delta) (O'Neill's pcg_advance_lcg_64; Brown 1994,
+  // "Random number generation with arbitrary strides"): s' = A^delta s + C (A^delta - 1) / (A - 1)
+  void advance(std::uint64_t delta) {
+    std::uint64_t mult = 6364136223846793005ULL, plus = inc_, acc_mult = 1, acc_plus = 0;
+    while (delta > 0) {
+      if (delta & 1u) {
+        acc_mult *= mult;
+        acc_plus = acc_plus * mult + plus;
+      }
+      plus = (mult + 1u) * plus;
+      mult *= mult;
+      delta >>= 1u;
+    }
+    state_ = acc_mult * state_ + acc_plus;
+  }
+
   // raw state, for checkpoints; set_raw rejects an even increment (not a PCG32 state)
   std::uint64_t raw_state() const { return state_; }
   std::uint64_t raw_increment() const { return inc_; }

@@ -95,7 +95,7 @@ struct LocomotionImpl {
 
   // given null: a pool of its own with `threads` threads
   LocomotionImpl(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& t, int num_envs,
-                 uint64_t sd, TaskSource& src, base::ThreadPool* given, int threads)
+                 uint64_t sd, TaskSource& src, base::ThreadPool* given, int threads, int first_env = 0)
       : cfg(c), terrain(&t), source(&src), n(num_envs), nobs(num_observations(c)), seed(sd),
         air_policy_step(c.air_time_mode == "policy_step"),
         own_pool(given ? nullptr : std::make_unique<base::ThreadPool>(std::max(1, threads))),
@@ -106,7 +106,7 @@ struct LocomotionImpl {
         term(num_envs), blown(num_envs), blow_ups(num_envs), traces(num_envs) {
     finished.reserve(n);
     for (int e = 0; e < n; ++e) {
-      book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(e) * 0x9e3779b97f4a7c15ULL + 1;
+      book[e].rng.s = seed * 0x2545f4914f6cdd1dULL + uint64_t(first_env + e) * 0x9e3779b97f4a7c15ULL + 1;
       // start-up randomization: friction, added base mass
       const Randomization& r = cfg.randomization;
       const double mu = book[e].rng.uniform(r.friction_lo, r.friction_hi);
@@ -288,10 +288,11 @@ struct LocomotionImpl {
 };
 
 Locomotion::Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
-                       int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool) {
+                       int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool, int first_env) {
   validate(c);
   if (num_envs < 1) throw std::invalid_argument("num_envs = " + std::to_string(num_envs) + ": must be >= 1");
-  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, &pool, 1);
+  if (first_env < 0) throw std::invalid_argument("rl::Locomotion: first env " + std::to_string(first_env) + " < 0");
+  impl_ = std::make_unique<LocomotionImpl>(c, m, terrain, num_envs, seed, source, &pool, 1, first_env);
 }
 
 Locomotion::Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
@@ -341,7 +342,9 @@ double Locomotion::penalty_scale() const { return impl_->penalty_k; }
 
 void Locomotion::reset() {
   LocomotionImpl& I = *impl_;
+  I.source->begin_draws(I.n);
   for (int e = 0; e < I.n; ++e) I.book[e].task = I.source->next_task(e);
+  I.source->end_draws();
   for (int e = 0; e < I.n; ++e) I.reset_env(e);
   I.parallel([&](int lo, int hi) {
     for (int e = lo; e < hi; ++e) I.observe(e);
@@ -376,6 +379,7 @@ void Locomotion::step(const float* actions) {
   // serial: record the finished episodes, draw their next tasks (the TaskSource is not thread-safe),
   // reset them (the physics' per-env set-up is not thread-safe), push the others when due
   I.finished.clear();
+  I.source->begin_draws(int(std::count_if(I.done.begin(), I.done.end(), [](uint8_t d) { return d != 0; })));
   for (int e = 0; e < I.n; ++e) {
     if (!I.done[e]) {
       I.push_env(e);
@@ -398,6 +402,7 @@ void Locomotion::step(const float* actions) {
     b.task = I.source->next_task(e);
     I.reset_env(e);
   }
+  I.source->end_draws();
   I.parallel([&](int lo, int hi) {
     for (int e = lo; e < hi; ++e) I.observe(e);
   });

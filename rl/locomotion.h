@@ -13,8 +13,8 @@
 //   pushes     (IsaacLab's interval event, after the reward) every push interval (uniform in
 //              [10, 15] s, per env) the base's world x-y velocity gets +- push_vel (uniform)
 //   observe    SPEC §4's order, IsaacLab's uniform noise; the height scan when enabled
-// Randomness is per env (a splitmix64 stream seeded from (seed, env)), so results do not depend on
-// the number of threads. The rl module knows no curriculum: task ids and command intervals come
+// Randomness is per env (a splitmix64 stream seeded from (seed, global env index)), so results do not
+// depend on the number of threads or of ranks. The rl module knows no curriculum: task ids and command intervals come
 // from the TaskSource the caller (tools/) implements.
 #pragma once
 #include <array>
@@ -153,6 +153,12 @@ class TaskSource {
   virtual ~TaskSource() = default;
   virtual int next_task(int env) = 0;
   virtual TaskInfo task_info(int task) const = 0;
+  // before the k next_task calls of a reset() (k = N) or of a step (k = the envs that finished), made
+  // in env order; called at every reset and step, k = 0 too (a data-parallel source places its
+  // stream among the ranks' draws there)
+  virtual void begin_draws(int k) { (void)k; }
+  // after them
+  virtual void end_draws() {}
 };
 
 // ---- the per-env maths, as pure functions (tested on hand-built cases) ----
@@ -265,9 +271,11 @@ struct LocomotionImpl;
 class Locomotion {
  public:
   // the TaskSource and pool must outlive the task; terrain must hold every task's terrain key. The
-  // envs are stepped, scored, reset and observed on pool (results do not depend on its size)
+  // envs are stepped, scored, reset and observed on pool (results do not depend on its size).
+  // first_env: the global index of env 0 (a rank's envs of a data-parallel run): env e's random
+  // stream is that of env first_env + e
   Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
-             int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool);
+             int num_envs, uint64_t seed, TaskSource& source, base::ThreadPool& pool, int first_env = 0);
   // as above on a pool of the task's own with num_threads threads (tests, small tools)
   Locomotion(const LocomotionConfig& c, const sim::Model& m, const terrain::TerrainSet& terrain,
              int num_envs, uint64_t seed, TaskSource& source, int num_threads = 1);

@@ -54,6 +54,11 @@ class ActorCritic {
   int num_critic_obs() const { return critic_.in_dim(); }
   int num_actions() const { return actor_.out_dim(); }
   int max_batch() const { return actor_.max_batch(); }
+  // room for batches of up to b samples in both MLPs
+  void reserve(int b) {
+    actor_.reserve(b);
+    critic_.reserve(b);
+  }
   Mlp<S>& actor() { return actor_; }
   Mlp<S>& critic() { return critic_; }
   const Mlp<S>& actor() const { return actor_; }

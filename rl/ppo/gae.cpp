@@ -2,6 +2,8 @@
 #include "rl/ppo/gae.h"
 
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +48,23 @@ void normalize_advantages(S* a, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i) a[i] = (a[i] - m) * inv;
 }
 
+template <class S>
+void normalize_advantages(S* a, Eigen::Index n, base::Comm& comm) {
+  if (base::single(&comm)) return normalize_advantages(a, n);
+  double sums[2] = {double(n), 0};
+  for (Eigen::Index i = 0; i < n; ++i) sums[1] += double(a[i]);
+  comm.allreduce_sum(std::span<double>(sums, 2));
+  if (sums[0] < 2) throw std::invalid_argument("rl::normalize_advantages: needs >= 2 samples over all ranks, got " +
+                                               std::to_string(int64_t(sums[0])));
+  const double mean = sums[1] / sums[0];
+  double ss = 0;
+  for (Eigen::Index i = 0; i < n; ++i) ss += (double(a[i]) - mean) * (double(a[i]) - mean);
+  comm.allreduce_sum(std::span<double>(&ss, 1));
+  const S m = S(mean);
+  const S inv = S(1.0 / (std::sqrt(ss / (sums[0] - 1)) + 1e-8));
+  for (Eigen::Index i = 0; i < n; ++i) a[i] = (a[i] - m) * inv;
+}
+
 template void bootstrap_time_outs(int, float, const float*, const float*, float*);
 template void bootstrap_time_outs(int, double, const double*, const double*, double*);
 template void compute_gae(int, int, float, float, const float*, const float*, const float*, const float*, float*, float*);
@@ -53,5 +72,7 @@ template void compute_gae(int, int, double, double, const double*, const double*
                           double*);
 template void normalize_advantages(float*, Eigen::Index);
 template void normalize_advantages(double*, Eigen::Index);
+template void normalize_advantages(float*, Eigen::Index, base::Comm&);
+template void normalize_advantages(double*, Eigen::Index, base::Comm&);
 
 }  // namespace rl

@@ -2,6 +2,8 @@
 #pragma once
 #include <Eigen/Core>
 
+#include "base/comm.h"
+
 namespace rl {
 
 // rsl_rl ppo.py process_env_step: on a time-out the episode is cut, not ended, so the reward of
@@ -23,5 +25,9 @@ void compute_gae(int num_steps, int num_envs, S gamma, S lam, const S* rewards, 
 // a = (a - mean(a)) / (std(a) + 1e-8), std with Bessel's correction as torch.Tensor.std()
 template <class S>
 void normalize_advantages(S* advantages, Eigen::Index n);
+// the same over every rank's n samples (n may differ per rank): the sum, then the sum of squared
+// deviations from the global mean, each added over the ranks in rank order (the one-process formula)
+template <class S>
+void normalize_advantages(S* advantages, Eigen::Index n, base::Comm& comm);
 
 }  // namespace rl

@@ -59,6 +59,15 @@ void Mlp<S>::set_parts(const Parts& parts) {
 }
 
 template <class S>
+void Mlp<S>::reserve(int b) {
+  if (b <= max_batch_) return;
+  max_batch_ = b;
+  for (int l = 0; l < num_layers(); ++l) act_[l] = VecX<S>::Zero(Eigen::Index(sizes_[l + 1]) * max_batch_);
+  delta_a_ = VecX<S>::Zero(Eigen::Index(widest_) * max_batch_);
+  delta_b_ = VecX<S>::Zero(Eigen::Index(widest_) * max_batch_);
+}
+
+template <class S>
 const S* Mlp<S>::forward(const S* in, int b) {
   if (b < 1 || b > max_batch_)
     throw std::invalid_argument("rl::Mlp::forward: batch " + std::to_string(b) + " outside [1, " + std::to_string(max_batch_) + "]");

@@ -46,6 +46,8 @@ class Mlp {
   // product through every layer); one chunk on the caller until set
   void set_parts(const Parts& parts);
   const Parts& parts() const { return parts_; }
+  // room for batches of up to b samples (a rank's share of a minibatch varies); never shrinks
+  void reserve(int b);
 
   int in_dim() const { return sizes_.front(); }
   int out_dim() const { return sizes_.back(); }

@@ -19,6 +19,44 @@ template <class S>
 void EmpiricalNormalizer<S>::update(const S* x, int b) {
   if (until_ >= 0 && count_ >= until_) return;
   if (b < 1) return;
+  batch_moments(x, b);
+  merge(b);
+}
+
+template <class S>
+void EmpiricalNormalizer<S>::update(const S* x, int b, base::Comm& comm) {
+  if (base::single(&comm)) return update(x, b);
+  if (until_ >= 0 && count_ >= until_) return;  // count_ is the same on every rank
+  const int d = dim(), R = comm.size();
+  const size_t w = 1 + 2 * size_t(d);
+  mine_.assign(w, 0.0);
+  if (b > 0) {
+    batch_moments(x, b);
+    mine_[0] = b;
+    for (int i = 0; i < d; ++i) mine_[1 + i] = batch_mean_[i], mine_[1 + d + i] = batch_var_[i];
+  }
+  ranks_.resize(w * R);
+  comm.allgather(mine_, ranks_);
+  double n = 0;
+  for (int r = 0; r < R; ++r) n += ranks_[r * w];
+  if (n < 1) return;
+  for (int i = 0; i < d; ++i) {
+    double mean = 0;
+    for (int r = 0; r < R; ++r) mean += ranks_[r * w] * ranks_[r * w + 1 + i];
+    mean /= n;
+    double m2 = 0;
+    for (int r = 0; r < R; ++r) {
+      const double dm = ranks_[r * w + 1 + i] - mean;
+      m2 += ranks_[r * w] * (ranks_[r * w + 1 + d + i] + dm * dm);
+    }
+    batch_mean_[i] = mean;
+    batch_var_[i] = m2 / n;
+  }
+  merge(int64_t(n));
+}
+
+template <class S>
+void EmpiricalNormalizer<S>::batch_moments(const S* x, int b) {
   const int d = dim();
   // batch mean and population variance, accumulated in double
   batch_mean_.setZero();
@@ -32,6 +70,11 @@ void EmpiricalNormalizer<S>::update(const S* x, int b) {
       batch_var_[i] += e * e;
     }
   batch_var_ /= double(b);
+}
+
+template <class S>
+void EmpiricalNormalizer<S>::merge(int64_t b) {
+  const int d = dim();
   count_ += b;
   const S rate = S(double(b) / double(count_));
   for (int i = 0; i < d; ++i) {

@@ -91,6 +91,45 @@ void Ppo<S>::init(Rng& rng) {
 }
 
 template <class S>
+void Ppo<S>::set_comm(base::Comm& comm) {
+  if (storage_.step() != 0 || iteration_ != 0 || returns_ready_)
+    throw std::logic_error("rl::Ppo::set_comm: call it before the first act");
+  comm_ = &comm;
+  storage_.set_ranks(comm.rank(), comm.size());
+  if (base::single(comm_)) return;
+  if (cfg_.num_mini_batches > storage_.global_batch_size())
+    throw std::invalid_argument("ppo config: num_mini_batches = " + std::to_string(cfg_.num_mini_batches) +
+                                " exceeds the batch of " + std::to_string(storage_.global_batch_size()) + " samples");
+  // a rank's share of a minibatch: mean B / R, hypergeometric spread below sqrt(B / R); room for 8 of
+  // those (a larger share grows the buffers)
+  const int B = storage_.minibatch_size(cfg_.num_mini_batches);
+  const double mean = double(B) / comm.size();
+  mb_ = Minibatch<S>{};
+  mb_.copies = minibatch_copies(cfg_);
+  mb_.obs.resize(storage_.num_obs(), 0);
+  reserve_minibatch(std::min(B, int(std::ceil(mean + 8.0 * std::sqrt(mean) + 16.0))));
+  reduce_buf_.assign(size_t(policy_.params().size()) + 4, S(0));
+}
+
+template <class S>
+void Ppo<S>::reserve_minibatch(int b) {
+  const int copies = minibatch_copies(cfg_);
+  const Eigen::Index c = Eigen::Index(b) * copies;
+  if (c > mb_.obs.cols()) {
+    mb_.obs.resize(mb_.obs.rows(), c);
+    if (mb_.critic_obs.size() || storage_.separate_critic_obs()) mb_.critic_obs.resize(storage_.num_critic_obs(), c);
+    for (MatX<S>* m : {&mb_.actions, &mb_.old_mu, &mb_.old_sigma}) m->resize(policy_.num_actions(), c);
+    for (VecX<S>* v : {&mb_.old_log_prob, &mb_.old_values, &mb_.returns, &mb_.advantages}) v->resize(c);
+  }
+  if (c > d_mu_.cols()) {
+    d_mu_.resize(policy_.num_actions(), c);
+    d_value_.resize(c);
+  }
+  policy_.reserve(int(c));
+  if (policy_.max_batch() > infer_obs_.cols()) infer_obs_.resize(infer_obs_.rows(), policy_.max_batch());
+}
+
+template <class S>
 void Ppo<S>::set_symmetry(const Symmetry& sym) {
   sym.obs.validate(storage_.num_obs(), "observation mirror");
   if (storage_.separate_critic_obs())
@@ -164,7 +203,8 @@ const S* Ppo<S>::act(const S* obs, const S* critic_obs, Rng& rng) {
   // observations as the networks see them, into the storage (rsl_rl v2: the normalizer learns each obs)
   S* o = RolloutStorage<S>::at(storage_.observations, t, n);
   if (obs_norm_) {
-    obs_norm_->update(obs, n);
+    if (comm_) obs_norm_->update(obs, n, *comm_);
+    else obs_norm_->update(obs, n);
     obs_norm_->normalize(obs, n, o);
   } else {
     std::copy(obs, obs + Eigen::Index(storage_.num_obs()) * n, o);
@@ -175,7 +215,8 @@ const S* Ppo<S>::act(const S* obs, const S* critic_obs, Rng& rng) {
     check_finite(critic_obs, storage_.num_critic_obs(), "critic observation");
     S* co = RolloutStorage<S>::at(storage_.critic_observations, t, n);
     if (critic_obs_norm_) {
-      critic_obs_norm_->update(critic_obs, n);
+      if (comm_) critic_obs_norm_->update(critic_obs, n, *comm_);
+      else critic_obs_norm_->update(critic_obs, n);
       critic_obs_norm_->normalize(critic_obs, n, co);
     } else {
       std::copy(critic_obs, critic_obs + Eigen::Index(storage_.num_critic_obs()) * n, co);
@@ -184,7 +225,12 @@ const S* Ppo<S>::act(const S* obs, const S* critic_obs, Rng& rng) {
   }
   // a ~ N(mu(s), sigma), log pi(a | s), V(s)
   S* a = RolloutStorage<S>::at(storage_.actions, t, n);
+  // eps of env g of ranks x N at draws 2 na g .. (a normal takes two): skip the ranks before, then after
+  const bool parallel = !base::single(comm_);
+  const uint64_t per_rank = 2ULL * uint64_t(na) * uint64_t(n);
+  if (parallel) rng.discard(per_rank * uint64_t(comm_->rank()));
   const S* mu = policy_.act(o, n, rng, a);
+  if (parallel) rng.discard(per_rank * uint64_t(comm_->size() - 1 - comm_->rank()));
   S* mu_dst = RolloutStorage<S>::at(storage_.mu, t, n);
   S* sigma_dst = RolloutStorage<S>::at(storage_.sigma, t, n);
   std::copy(mu, mu + Eigen::Index(na) * n, mu_dst);
@@ -239,20 +285,24 @@ void Ppo<S>::compute_returns(const S* last_critic_obs) {
   const S* last_values = policy_.evaluate(last_critic_obs_.data(), n);
   compute_gae(storage_.num_steps(), n, S(cfg_.gamma), S(cfg_.lam), storage_.rewards.data(), storage_.dones.data(),
               storage_.values.data(), last_values, storage_.returns.data(), storage_.advantages.data());
-  if (!cfg_.normalize_advantage_per_mini_batch)
-    normalize_advantages(storage_.advantages.data(), storage_.advantages.size());
+  if (!cfg_.normalize_advantage_per_mini_batch) {
+    if (comm_) normalize_advantages(storage_.advantages.data(), storage_.advantages.size(), *comm_);
+    else normalize_advantages(storage_.advantages.data(), storage_.advantages.size());
+  }
   returns_ready_ = true;
 }
 
 template <class S>
 LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   const int B = mb.size, B0 = mb.originals > 0 ? mb.originals : mb.size, na = policy_.num_actions();
+  // the means are over the minibatch of all ranks (this rank may hold none of it)
+  const int B_all = mb.total > 0 ? mb.total : B, B0_all = mb.total_originals > 0 ? mb.total_originals : B0;
   const S clip = S(cfg_.clip_param);
   policy_.grads().setZero();
-  const S* mu = policy_.actor().forward(mb.obs.data(), B);
-  const S* values = policy_.critic().forward(mb.critic_input(), B);
+  const S* mu = B > 0 ? policy_.actor().forward(mb.obs.data(), B) : nullptr;
+  const S* values = B > 0 ? policy_.critic().forward(mb.critic_input(), B) : nullptr;
   const S* sigma = policy_.std();
-  const double inv_b = 1.0 / B;
+  const double inv_b = 1.0 / B_all;
   // per-sample terms in parts, each a range of samples; its sums in a column of part_sums_ (surrogate,
   // value loss, KL, then d sigma), added in part order (the same result for the same part count)
   auto job = [&](int part, int parts) {
@@ -312,7 +362,7 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   // mirror loss (rsl_rl): coeff * mean over the mirrored half of (mu(M s) - M mu(s))^2, mu(s) detached
   double mirror = 0;
   if (cfg_.symmetry.use_mirror_loss && B == 2 * B0) {
-    const double inv_n = 1.0 / (double(B0) * na);
+    const double inv_n = 1.0 / (double(B0_all) * na);
     const S g = S(2.0 * cfg_.symmetry.mirror_loss_coeff * inv_n);
     for (int j = 0; j < B0; ++j) {
       const S* m = mu + Eigen::Index(j) * na;
@@ -335,9 +385,13 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   }
   // entropy bonus: the std is state-independent, so every sample has the same entropy
   const double entropy = double(gaussian_entropy(sigma, na));
-  for (int i = 0; i < na; ++i) d_sigma_[i] -= cfg_.entropy_coef / double(sigma[i]);
-  policy_.actor().backward(mb.obs.data(), d_mu_.data(), B);
-  policy_.critic().backward(mb.critic_input(), d_value_.data(), B);
+  // (once over the ranks: rank 0 adds it)
+  if (comm_ == nullptr || comm_->rank() == 0)
+    for (int i = 0; i < na; ++i) d_sigma_[i] -= cfg_.entropy_coef / double(sigma[i]);
+  if (B > 0) {
+    policy_.actor().backward(mb.obs.data(), d_mu_.data(), B);
+    policy_.critic().backward(mb.critic_input(), d_value_.data(), B);
+  }
   S* g_std = policy_.grads().data() + policy_.std_offset();
   for (int i = 0; i < na; ++i) g_std[i] += S(d_sigma_[i]);
 
@@ -345,7 +399,7 @@ LossTerms Ppo<S>::loss_and_grad(const Minibatch<S>& mb) {
   out.surrogate = surrogate * inv_b;
   out.value = value_loss * inv_b;
   out.entropy = entropy;
-  out.kl = kl / B0;
+  out.kl = kl / B0_all;
   out.mirror = mirror;
   out.total = out.surrogate + cfg_.value_loss_coef * out.value - cfg_.entropy_coef * out.entropy +
               cfg_.symmetry.mirror_loss_coeff * mirror;
@@ -365,13 +419,37 @@ PpoStats Ppo<S>::update(Rng& rng) {
     // the stored observations are normalized: mirror them through the normalizers' current statistics
     refresh_mirrors();
   }
+  const bool parallel = !base::single(comm_);
+  // room for this rank's largest share of a minibatch of this permutation
+  auto reserve_shares = [&] {
+    if (!parallel) return;
+    int most = 0;
+    for (int i = 0; i < M; ++i) most = std::max(most, storage_.local_count(i, M));
+    reserve_minibatch(most);
+  };
+  reserve_shares();
   for (int epoch = 0; epoch < cfg_.num_learning_epochs; ++epoch) {
-    if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M);
+    if (cfg_.reshuffle_each_epoch && epoch > 0) storage_.shuffle(rng, M), reserve_shares();
     for (int i = 0; i < M; ++i) {
       storage_.gather(i, M, mb_, parts_);
-      if (cfg_.normalize_advantage_per_mini_batch) normalize_advantages(mb_.advantages.data(), mb_.originals);
+      if (cfg_.normalize_advantage_per_mini_batch) {
+        if (parallel) normalize_advantages(mb_.advantages.data(), mb_.originals, *comm_);
+        else normalize_advantages(mb_.advantages.data(), mb_.originals);
+      }
       if (augmented) augment(mb_);
-      const LossTerms terms = loss_and_grad(mb_);
+      LossTerms terms = loss_and_grad(mb_);
+      if (parallel) {
+        // the one allreduce of the step: [gradient | surrogate, value, KL, mirror], added in rank order
+        S* buf = reduce_buf_.data();
+        const Eigen::Index np = g.size();
+        std::copy(g.data(), g.data() + np, buf);
+        buf[np] = S(terms.surrogate), buf[np + 1] = S(terms.value), buf[np + 2] = S(terms.kl), buf[np + 3] = S(terms.mirror);
+        comm_->allreduce_sum(std::span<S>(reduce_buf_));
+        std::copy(buf, buf + np, g.data());
+        terms.surrogate = buf[np], terms.value = buf[np + 1], terms.kl = buf[np + 2], terms.mirror = buf[np + 3];
+        terms.total = terms.surrogate + cfg_.value_loss_coef * terms.value - cfg_.entropy_coef * terms.entropy +
+                      cfg_.symmetry.mirror_loss_coeff * terms.mirror;
+      }
       // the lr of this step already follows this minibatch's KL (rsl_rl order)
       lr_ = adapt_learning_rate(cfg_, lr_, terms.kl);
       if (cfg_.clip_grad_per_network) {

@@ -6,7 +6,9 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
+#include "base/comm.h"
 #include "rl/ppo/actor_critic.h"
 #include "rl/ppo/adam.h"
 #include "rl/ppo/config.h"
@@ -62,6 +64,16 @@ class Ppo {
 
   // PyTorch default initialization of the networks
   void init(Rng& rng);
+
+  // data parallel over comm's ranks, this Ppo holding envs rank * N .. rank * N + N - 1 of ranks x N
+  // (N = num_envs): every rank walks the whole action-noise stream and takes its envs' draws; the
+  // normalizer merges every rank's batch; the advantages are normalized over all ranks; the
+  // minibatches are those of the whole batch (the same rng on every rank), each rank taking its
+  // samples; each gradient step adds the ranks' gradients and loss sums in rank order (one
+  // allreduce) before the clip and Adam, so every rank takes the same step as one process with
+  // ranks x N envs. Call before the first act; comm must outlive the Ppo; one rank changes nothing
+  void set_comm(base::Comm& comm);
+  base::Comm* comm() const { return comm_; }
 
   // sample actions for the current observations and record the step's obs, action, value,
   // log-prob, mu, sigma; critic_obs may be nullptr when num_critic_obs = 0; returns the actions
@@ -122,8 +134,13 @@ class Ppo {
   // the mirrors of the stored (normalized) observations from the normalizers' current statistics
   void refresh_mirrors();
 
+  // room for minibatches of up to b local columns
+  void reserve_minibatch(int b);
+
   PpoConfig cfg_;
   int num_envs_;
+  base::Comm* comm_ = nullptr;      // null or one rank: the single-process path
+  std::vector<S> reduce_buf_;       // the allreduce's flat buffer: gradient, then 4 loss sums
   std::unique_ptr<base::ThreadPool> own_pool_;  // without a given pool
   Parts parts_;
   ActorCritic<S> policy_;

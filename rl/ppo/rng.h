@@ -14,6 +14,8 @@ class Rng {
   explicit Rng(uint64_t seed = 0) : engine_(seed) {}
 
   uint64_t next() { return engine_(); }
+  // skips n draws of the engine (normal() takes 2): a rank's place in a stream that all ranks walk
+  void discard(uint64_t n) { engine_.discard(n); }
   // uniform in [0, 1) with 53 random bits
   double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }
   // uniform in [lo, hi)

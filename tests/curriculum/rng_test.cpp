@@ -42,3 +42,15 @@ TEST(Pcg32, RawStateRoundTrip) {
   for (int i = 0; i < 100; ++i) EXPECT_EQ(a(), b());
   EXPECT_FALSE(b.set_raw(1u, 2u));
 }
+
+// advance(k) lands where k calls of operator() do, for small and large k (a rank skipping the
+// task draws of the ranks before it)
+TEST(Pcg32, AdvanceEqualsStepping) {
+  for (const std::uint64_t k : {0ull, 1ull, 2ull, 3ull, 64ull, 1000ull, 123457ull}) {
+    Pcg32 stepped(29u, 7u), jumped(29u, 7u);
+    for (std::uint64_t i = 0; i < k; ++i) stepped();
+    jumped.advance(k);
+    EXPECT_TRUE(stepped == jumped) << "k = " << k;
+    EXPECT_EQ(stepped(), jumped());
+  }
+}

@@ -64,3 +64,12 @@ TEST(Rng, StateRoundTrip) {
 }
 
 }  // namespace
+
+// discard(n) skips n engine draws; a normal takes two (a rank's place in the action-noise stream)
+TEST(Rng, DiscardSkipsDraws) {
+  rl::Rng a(17), b(17);
+  for (int i = 0; i < 5; ++i) a.normal();
+  b.discard(10);
+  EXPECT_EQ(a.normal(), b.normal());
+  EXPECT_TRUE(a == b);
+}
