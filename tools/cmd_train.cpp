@@ -1,7 +1,8 @@
 // herd train: PPO on the locomotion task, as legged_gym's train.py (flag names kept).
 //   herd train --task flat [--num_envs N] [--max_iterations K] [--seed S]
 //              [--resume --load_run R --checkpoint C] [key.path=value ...]
-// SIGINT / SIGTERM: a checkpoint at the end of the iteration, then exit 128 + the signal; a second: exit at once
+// SIGINT / SIGTERM / SIGUSR1: a checkpoint at the end of the iteration, then exit 128 + the signal; a second: exit at once
+// Under mpirun or srun: one rank of a data-parallel run (mpi/mpi_comm.h); without: one process, as before
 #include <signal.h>
 #include <unistd.h>
 
@@ -13,6 +14,11 @@
 #include <string>
 #include <vector>
 
+#include <cstdio>
+#include <memory>
+
+#include "base/comm.h"
+#include "mpi/mpi_comm.h"
 #include "rl/runner/config.h"
 #include "rl/runner/train_loop.h"
 #include "tools/command.h"
@@ -24,10 +30,12 @@ struct Options {
   int num_envs = -1, max_iterations = -1, checkpoint = -1;
   long long seed = -1;
   bool resume = false, quiet = false;
+  double mpi_timeout = 600;
+  int mpi_check_interval = 10;
   std::vector<std::string> overrides;
 };
 
-// the first SIGINT / SIGTERM: training saves at the end of the iteration; a second exits at once
+// the first SIGINT / SIGTERM / SIGUSR1: training saves at the end of the iteration; a second exits at once
 std::atomic<int> g_stop{0};
 
 void on_signal(int sig) {
@@ -47,6 +55,7 @@ void catch_stop_signals() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGUSR1, &sa, nullptr);  // what mpirun forwards to every rank
 }
 
 void run(const Options& o) {
@@ -68,15 +77,36 @@ void run(const Options& o) {
   if (!o.resume && (!o.load_run.empty() || o.checkpoint >= 0))
     throw std::invalid_argument("--load_run and --checkpoint need --resume");
   opt.stop = &g_stop;
+  opt.check_interval = o.mpi_check_interval;
+  // one rank of a data-parallel run under a launcher, else one process
+  base::SingleComm single;
+  std::unique_ptr<mpi::MpiComm> ranks;
+  if (mpi::MpiComm::launched()) ranks = std::make_unique<mpi::MpiComm>(nullptr, nullptr, o.mpi_timeout);
+  base::Comm& comm = ranks ? static_cast<base::Comm&>(*ranks) : single;
+  opt.comm = &comm;
+  const bool root = comm.rank() == 0;
   catch_stop_signals();
   try {
     const std::string dir = rl::train(opt);
-    std::cout << "run folder: " << dir << "\n";
+    if (root) std::cout << "run folder: " << dir << "\n";
   } catch (const rl::TrainingInterrupted& e) {
     // exit status 128 + the signal, as a shell reports a process the signal ended
     std::cout.flush();
-    std::cerr << "herd train: " << e.what() << "\n";
+    if (root) std::cerr << "herd train: " << e.what() << "\n";
     throw CLI::RuntimeError(128 + e.stop);
+  } catch (const rl::RanksAgreedError& e) {
+    // every rank stopped here: rank 0 tells, each ends normally
+    if (comm.size() == 1) throw;
+    std::cout.flush();
+    if (root) std::cerr << "herd: error: " << e.what() << "\n";
+    throw CLI::RuntimeError(1);
+  } catch (const std::exception& e) {
+    // this rank alone: it tells and ends every rank (the others may wait for it in a collective)
+    if (comm.size() == 1) throw;
+    std::cout.flush();
+    std::fprintf(stderr, "herd: error on rank %d of %d: %s\n", comm.rank(), comm.size(), e.what());
+    std::fflush(stderr);
+    comm.abort(1);
   }
 }
 
@@ -94,6 +124,12 @@ const bool registered = tools::register_command("train", "train a locomotion pol
       ->check(CLI::Range(0, INT_MAX));
   sub.add_option("--logs", o->logs, "root of the run folders")->capture_default_str();
   sub.add_flag("--quiet", o->quiet, "no per-iteration console output");
+  sub.add_option("--mpi_timeout", o->mpi_timeout,
+                 "under mpirun / srun: seconds a rank waits for the others in one collective before it ends the run")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sub.add_option("--mpi_check_interval", o->mpi_check_interval,
+                 "under mpirun / srun: every this many iterations the ranks compare their weights bit for bit (0: never)")
+      ->check(CLI::Range(0, INT_MAX))->capture_default_str();
   sub.add_option("overrides", o->overrides, "config overrides key.path=value");
   sub.callback([o] { run(*o); });
 });

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 #include "base/format.h"
@@ -124,6 +125,20 @@ void StageLog::open(const std::string& dir) {
   tasks_csv_ << "iteration,stage,task,probability,episodes,mean_reward,estimate,score,epte_sp_vx,epte_sp_wz,"
                 "mean_alive_steps,success\n";
   stages_csv_ << "iteration,stage,episodes,tasks_seen,success_rate,success_rate_seen,mean_reward\n";
+}
+
+void StageLog::merge_ranks(base::Comm& comm) {
+  const size_t n = size_t(num_tasks_);
+  std::vector<double> sums(5 * n);
+  for (size_t t = 0; t < n; ++t) {
+    sums[t] = double(count_[t]);
+    sums[n + t] = reward_[t], sums[2 * n + t] = epte_vx_[t], sums[3 * n + t] = epte_wz_[t], sums[4 * n + t] = alive_[t];
+  }
+  comm.allreduce_sum(std::span<double>(sums));
+  for (size_t t = 0; t < n; ++t) {
+    count_[t] = int64_t(sums[t]);
+    reward_[t] = sums[n + t], epte_vx_[t] = sums[2 * n + t], epte_wz_[t] = sums[3 * n + t], alive_[t] = sums[4 * n + t];
+  }
 }
 
 void StageLog::end_stage(const curriculum::Curriculum& cur, const std::vector<double>& used) {

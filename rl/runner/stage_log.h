@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "base/comm.h"
 #include "curriculum/curriculum.h"
 #include "curriculum/metrics.h"
 #include "rl/locomotion.h"
@@ -64,6 +65,9 @@ class StageLog {
   void step(int env, const rl::StepTrace& t, double reward);
   // the stage just closed: `used` = the distribution used during it; writes the rows when open()
   void end_stage(const curriculum::Curriculum& cur, const std::vector<double>& used);
+  // before end_stage with several ranks: the open stage's per-task sums become those of all ranks'
+  // envs (added in rank order), so every rank closes the same stage
+  void merge_ranks(base::Comm& comm);
 
   // creates curriculum.csv and stages.csv in dir (headers)
   void open(const std::string& dir);

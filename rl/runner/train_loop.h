@@ -7,6 +7,14 @@
 //                        every save_interval iterations: model_<it>.ckpt (atomic)
 // A checkpoint is the PPO checkpoint (rl/ppo/checkpoint.h) whose user blob holds the PPO RNG, the
 // curriculum state and the whole env state, so a resume continues exactly.
+//
+// Data parallel (a base::Comm of R ranks, `mpirun -np R herd train`): each rank steps num_envs envs,
+// envs rank * num_envs .. of R * num_envs, every random stream keyed by the global env index (env
+// streams, the curriculum's task draws, PPO's action noise and minibatches), so R ranks of N envs
+// are one process of R N envs. PPO adds the ranks' gradients in rank order (Ppo::set_comm); every
+// rank feeds the curriculum, the episode buffers and the stage log all ranks' episodes in the order
+// of one process (step, then global env); rank 0 alone writes the run folder, the metrics and the
+// checkpoints (which hold every rank's envs).
 #pragma once
 #include <atomic>
 #include <chrono>
@@ -19,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "base/comm.h"
 #include "base/thread_pool.h"
 #include "curriculum/curriculum.h"
 #include "rl/locomotion.h"
@@ -32,16 +41,28 @@
 namespace rl {
 
 // the task source behind the env: a curriculum's task ids and command intervals; a task's terrain
+// With several ranks every rank's curriculum holds the same state and the same stream of draws;
+// begin_draws skips the draws of the ranks before this one, end_draws those after it
 class CurriculumTaskSource : public rl::TaskSource {
  public:
-  CurriculumTaskSource(curriculum::Curriculum& cur, const TaskSpaceSpec& spec);
+  CurriculumTaskSource(curriculum::Curriculum& cur, const TaskSpaceSpec& spec, base::Comm* comm = nullptr);
   int next_task(int env) override;
   rl::TaskInfo task_info(int task) const override;
+  void begin_draws(int k) override;
+  void end_draws() override;
   std::vector<terrain::TerrainKey> terrain_keys() const;
 
  private:
   curriculum::Curriculum* cur_;
   TaskSpaceSpec spec_;
+  base::Comm* comm_;
+  uint64_t after_ = 0;  // engine steps of the ranks after this one, skipped at end_draws
+};
+
+// an error every rank of a data-parallel run raised at the same point (so none waits for another):
+// the run ends normally on every rank
+struct RanksAgreedError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // what one iteration did (the metrics row)
@@ -58,12 +79,16 @@ struct IterationStats {
   double penalty_scale = 1.0;    // the cost terms' curriculum factor of this iteration (env.penalty_scale_*)
   int blown_up = 0;              // envs that blew up in this iteration: each reset alone, its step masked out of PPO's batch
   std::string first_blow_up;     // the first of them: "env <e> at step <t>: <cause>"
+  int ranks = 1;                 // data-parallel ranks (fps counts all their envs)
+  base::Comm::Cost learning_comm, collection_comm;  // time and payload of the ranks' collectives
 };
 
 // the model, terrain, curriculum, task and PPO of a config, built once
 class Trainer {
  public:
-  explicit Trainer(const TrainConfig& cfg);
+  // comm: the ranks of a data-parallel run (nullptr: one process); it must outlive the Trainer, and
+  // every rank must build its Trainer with the same config
+  explicit Trainer(const TrainConfig& cfg, base::Comm* comm = nullptr);
   ~Trainer();
 
   // one PPO iteration (collection + learning + curriculum step). Throws std::runtime_error naming
@@ -72,9 +97,17 @@ class Trainer {
   IterationStats iterate();
   int64_t iteration() const { return ppo_->iteration(); }
 
-  // checkpoint = PPO + user blob (PPO RNG, curriculum state, env state)
+  // checkpoint = PPO + user blob (PPO RNG, curriculum state, env state); with several ranks both are
+  // collective: rank 0 gathers and writes every rank's envs, each rank loads its own (a checkpoint of
+  // another rank count is refused)
   void save(const std::string& path) const;
   void load(const std::string& path);
+  // with several ranks: rank 0's weights, Adam moments, normalizers, learning rate, RNG and
+  // curriculum broadcast and compared bit for bit on every rank; throws RanksAgreedError naming the
+  // ranks and the first difference; returns the bytes compared
+  size_t check_ranks_agree();
+  int ranks() const { return comm_ ? comm_->size() : 1; }
+  int rank() const { return comm_ ? comm_->rank() : 0; }
 
   const TrainConfig& config() const { return cfg_; }
   rl::Ppo<float>& ppo() { return *ppo_; }
@@ -83,7 +116,20 @@ class Trainer {
   StageLog& stage_log() { return *stage_log_; }
 
  private:
+  // an episode as every rank feeds it: step, global env, then the record
+  struct SharedEpisode {
+    int t = 0, env = 0;
+    rl::EpisodeRecord r;
+    double gae = 0.0;
+  };
+  void share_episodes();          // local_episodes_ of every rank, in (step, global env) order, into episodes_
+  std::string rank_state() const; // this rank's envs: env, gae_scores and stage_log states
+  void load_rank_state(const std::string& blob);
+  // what every rank holds the same (check_ranks_agree): named byte strings
+  std::vector<std::pair<std::string, std::string>> shared_state() const;
+
   TrainConfig cfg_;
+  base::Comm* comm_;
   sim::Model model_;
   std::unique_ptr<terrain::TerrainSet> terrain_;
   std::unique_ptr<curriculum::Curriculum> cur_;
@@ -95,7 +141,7 @@ class Trainer {
   std::deque<double> rew_buffer_, len_buffer_;  // the last 100 episodes (rsl_rl's rewbuffer / lenbuffer)
   std::unique_ptr<StageLog> stage_log_;           // per-stage logs (stage_log.h)
   std::unique_ptr<AbsGaeScores> gae_scores_;      // PLR's per-episode mean |GAE|
-  std::vector<std::pair<int, rl::EpisodeRecord>> pending_;  // this rollout's finished episodes, by step
+  std::vector<SharedEpisode> local_episodes_, episodes_;  // this rollout's finished episodes: this rank's, all ranks'
   std::vector<double> episode_gae_, used_dist_;   // scratch: per (t, env) episode |GAE|; c_j in use
   std::vector<uint8_t> ppo_time_outs_, blown_envs_;  // scratch: time-outs as PPO sees them; envs blown up this iteration
   std::vector<std::pair<int, int>> masked_;       // this rollout's blown-up (step, env) samples
@@ -111,8 +157,12 @@ struct TrainOptions {
   std::ostream* out = nullptr;  // console (nullptr: none)
   std::string run_dir;        // the run folder to create ("": logs/<experiment>/<timestamp>[_<run_name>])
   // set to non-zero (a signal number, from a handler): save at the end of the current iteration and
-  // throw TrainingInterrupted
+  // throw TrainingInterrupted (with several ranks: when any rank's is set, all stop at that iteration)
   const std::atomic<int>* stop = nullptr;
+  // the ranks of a data-parallel run (nullptr: one process); rank 0 writes the run folder
+  base::Comm* comm = nullptr;
+  // with several ranks: every this many iterations the ranks compare their weights (0: never)
+  int check_interval = 10;
 };
 
 // train() stopped by TrainOptions::stop after saving `checkpoint`
