@@ -24,7 +24,7 @@ target_link_libraries(herd_tools_video PUBLIC herd_tools_support mujoco::mujoco 
 file(GLOB HERD_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(herd ${HERD_TOOLS_SOURCES})
 target_include_directories(herd PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(herd PRIVATE herd_tools_support herd_tools_video)
+target_link_libraries(herd PRIVATE herd_tools_support herd_tools_video herd_mpi)
 
 # Google Benchmark executables: tools/bench/<name>.cpp -> herd_bench_<name>
 find_package(benchmark REQUIRED)
