@@ -5,13 +5,14 @@
 // Coordinates are MuJoCo's (sim/model.h). The base quaternion q[3:7] must have unit norm within
 // 1e-6 and is then normalized; further from unit it is an error. Any error stops the run with the
 // line number and the field. JSON has no NaN or Infinity literals and a number beyond double range
-// (1e999) is a parse error naming the literal; non-finite values are checked once more anyway.
+// (1e999) is a parse error naming the literal; non-finite values are checked once more anyway, and an
+// output that is not finite (v = 1e300 overflows the Coriolis terms) is an error naming the line.
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,39 +21,15 @@
 #include "robot/urdf.h"
 #include "sim/dynamics.h"
 #include "tools/command.h"
+#include "tools/support/dynamics_input.h"
 
 namespace {
-
-constexpr double quat_norm_tolerance = 1e-6;
 
 struct DynamicsArgs {
   std::string urdf;
   std::vector<std::string> freeze;
   bool mass_matrix = false;
 };
-
-[[noreturn]] void fail(long line, const std::string& what) {
-  throw std::runtime_error("stdin line " + std::to_string(line) + ": " + what);
-}
-
-// field `key` of `obj`: an array of n finite numbers
-std::vector<double> read_vector(const nlohmann::json& obj, const char* key, int n, long line) {
-  auto it = obj.find(key);
-  if (it == obj.end()) fail(line, std::string("missing field '") + key + "'");
-  if (!it->is_array()) fail(line, std::string("field '") + key + "' is not an array");
-  if (it->size() != static_cast<size_t>(n))
-    fail(line, std::string("field '") + key + "' has " + std::to_string(it->size()) + " values, expected " +
-                   std::to_string(n));
-  std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) {
-    const auto& e = (*it)[i];
-    std::string where = std::string("field '") + key + "'[" + std::to_string(i) + "]";
-    if (!e.is_number()) fail(line, where + " is not a number: " + e.dump());
-    x[i] = e.get<double>();
-    if (!std::isfinite(x[i])) fail(line, where + " is not finite: " + e.dump());
-  }
-  return x;
-}
 
 void run(const DynamicsArgs& a) {
   for (const auto& j : a.freeze)
@@ -62,28 +39,17 @@ void run(const DynamicsArgs& a) {
   long line = 0;
   while (std::getline(std::cin, text)) {
     ++line;
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    nlohmann::json in;
-    try {
-      in = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {  // syntax errors and number overflow
-      fail(line, std::string("not valid JSON: ") + e.what());
-    }
-    if (!in.is_object()) fail(line, "expected a JSON object {\"q\":[...], \"v\":[...], \"tau\":[...]}");
-    for (const auto& [key, value] : in.items())
-      if (key != "q" && key != "v" && key != "tau") fail(line, "unknown field '" + key + "'");
-    std::vector<double> q = read_vector(in, "q", m.nq, line);
-    std::vector<double> v = read_vector(in, "v", m.nv, line);
-    std::vector<double> tau = read_vector(in, "tau", m.nv, line);
-    // base quaternion: unit within the tolerance, then normalized
-    double n = std::sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]);
-    if (!(std::abs(n - 1.0) <= quat_norm_tolerance))
-      fail(line, "field 'q'[3:7] (base quaternion) has norm " + std::to_string(n) + ", expected 1 within 1e-6");
-    for (int k = 3; k < 7; ++k) q[k] /= n;
-
+    const std::optional<tools::DynamicsInput> in = tools::parse_dynamics_line(text, m.nq, m.nv, line);
+    if (!in) continue;
     nlohmann::json out;
-    out["qacc"] = sim::forward_dynamics(m, q, v, tau);
-    if (a.mass_matrix) out["M"] = sim::mass_matrix(m, q);
+    const std::vector<double> qacc = sim::forward_dynamics(m, in->q, in->v, in->tau);
+    tools::check_dynamics_output(qacc, "qacc", line);
+    out["qacc"] = qacc;
+    if (a.mass_matrix) {
+      const std::vector<double> M = sim::mass_matrix(m, in->q);
+      tools::check_dynamics_output(M, "M", line);
+      out["M"] = M;
+    }
     std::string s = out.dump() + "\n";
     std::fwrite(s.data(), 1, s.size(), stdout);
     std::fflush(stdout);

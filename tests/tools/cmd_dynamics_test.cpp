@@ -140,6 +140,8 @@ TEST(CmdDynamics, BadLinesNameLineAndField) {
       {"[1, 2, 3]", "expected a JSON object"},
       {"{\"q\": [1, 2", "not valid JSON"},
       {"{\"q\": [NaN]}", "not valid JSON"},  // JSON has no NaN literal
+      // finite input whose accelerations overflow (main printed "qacc":[null,...] and exited 0)
+      {with([](auto& j) { for (auto& x : j["v"]) x = 1e300; }), "'qacc'["},
   };
   // a number beyond double range (it would read as infinity) is refused by the JSON parser
   std::string inf = with([](auto& j) { j["v"][0] = 12345.5; });
