@@ -4,6 +4,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdlib>
+
 #include <array>
 #include <cerrno>
 #include <fstream>
@@ -203,14 +206,28 @@ std::string read_file(const std::string& path, const std::string& where) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+namespace {
+
+// the fault-injection point of the kill tests: HERD_FAULT_KILL_WRITING=<file name> SIGKILLs the process
+// once half of a file of that name is written (README "Tests")
+bool kill_while_writing(const std::string& path) {
+  const char* name = std::getenv("HERD_FAULT_KILL_WRITING");
+  if (!name || !*name) return false;
+  const std::size_t slash = path.find_last_of('/');
+  return path.compare(slash == std::string::npos ? 0 : slash + 1, std::string::npos, name) == 0;
+}
+
+}  // namespace
+
 void write_file_atomically(const std::string& path, std::string_view bytes, const std::string& where) {
   const std::string tmp = path + ".tmp";
   auto fail = [&](const std::string& what) { throw std::runtime_error(where + ": " + what + ": " + std::strerror(errno)); };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("cannot create " + tmp);
+  const std::size_t end = kill_while_writing(path) ? bytes.size() / 2 : bytes.size();
   std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t k = ::write(fd, bytes.data() + done, bytes.size() - done);
+  while (done < end) {
+    const ssize_t k = ::write(fd, bytes.data() + done, end - done);
     if (k < 0) {
       if (errno == EINTR) continue;
       ::close(fd);
@@ -218,6 +235,7 @@ void write_file_atomically(const std::string& path, std::string_view bytes, cons
     }
     done += std::size_t(k);
   }
+  if (end < bytes.size()) ::raise(SIGKILL);
   if (::fsync(fd) != 0) {
     ::close(fd);
     fail("cannot fsync " + tmp);

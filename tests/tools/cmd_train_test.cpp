@@ -85,6 +85,35 @@ TEST(CmdTrain, ResumeContinuesExactly) {
   EXPECT_FALSE(straight == checkpoint_bytes(logs, "straight", 2));
 }
 
+// SIGKILL half-way through writing model_2.ckpt (the fault-injection point HERD_FAULT_KILL_WRITING):
+// model_1.ckpt stays whole, model_2.ckpt does not exist (only its torn temporary), and a resume from
+// model_1.ckpt writes the model_3.ckpt of an uninterrupted run byte for byte
+TEST(CmdTrain, AKillWhileWritingACheckpointLosesNothingSavedAndResumeContinues) {
+  const std::string logs = testing::TempDir() + "/herd_cmd_train_kill";
+  fs::remove_all(logs);
+  const std::string common = "train --task flat --num_envs 16 --logs " + logs + " save_interval=1 ";
+  Result r = run(common + "--max_iterations 3 --run_name straight");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const char* bin = std::getenv("HERD_BIN");
+  ASSERT_NE(bin, nullptr);
+  r = test_support::shell("HERD_FAULT_KILL_WRITING=model_2.ckpt '" + std::string(bin) + "' " + common +
+                          "--max_iterations 3 --run_name killed 2>&1; echo \"[exit $?]\"");
+  EXPECT_NE(r.out.find("[exit 137]"), std::string::npos) << "not killed by SIGKILL:\n" << r.out;
+  const fs::path killed = run_folder(logs, "killed");
+  ASSERT_FALSE(killed.empty());
+  EXPECT_TRUE(checkpoint_bytes(logs, "killed", 1) == checkpoint_bytes(logs, "straight", 1)) << "model_1.ckpt differs";
+  EXPECT_FALSE(fs::exists(killed / "model_2.ckpt"));
+  ASSERT_TRUE(fs::exists(killed / "model_2.ckpt.tmp"));
+  EXPECT_LT(fs::file_size(killed / "model_2.ckpt.tmp"), checkpoint_bytes(logs, "straight", 2).size());
+  r = run(common + "--max_iterations 2 --run_name resumed --resume --load_run " + killed.filename().string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("resuming from " + (killed / "model_1.ckpt").string() +
+                       ": 1 iterations done, continuing at iteration 2"), std::string::npos) << r.out;
+  const std::string straight = checkpoint_bytes(logs, "straight", 3);
+  ASSERT_FALSE(straight.empty());
+  EXPECT_TRUE(straight == checkpoint_bytes(logs, "resumed", 3)) << "the resumed run's model_3.ckpt differs";
+}
+
 TEST(CmdTrain, ErrorsNameTheKey) {
   Result r = run("train --task flat --num_envs 8 env.rewards.bogus=1");
   EXPECT_NE(r.status, 0);
