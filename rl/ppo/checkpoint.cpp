@@ -32,11 +32,11 @@ std::string describe_shape(const std::vector<int32_t>& s) {
   // scalar, obs, critic obs, actions, [actor hidden], [critic hidden], normalization
   std::ostringstream o;
   size_t i = 0;
-  auto at = [&](size_t k) { return k < s.size() ? s[k] : -1; };
+  auto at = [&](size_t k) { return k < s.size() ? int64_t(s[k]) : -1; };
   o << "float" << 8 * at(0) << ", obs " << at(1) << ", critic obs " << at(2) << ", actions " << at(3);
   i = 4;
   for (const char* net : {"actor", "critic"}) {
-    const int n = at(i++);
+    const int64_t n = at(i++);
     o << ", " << net << " [";
     for (int k = 0; k < n && i < s.size(); ++k) o << (k ? "," : "") << s[i++];
     o << "]";
@@ -222,7 +222,11 @@ void save_checkpoint(const std::string& path, const Ppo<S>& ppo, std::string_vie
 template <class S>
 std::string load_checkpoint(const std::string& path, Ppo<S>& ppo) {
   const std::string where = "checkpoint " + path;
-  const std::string bytes = base::read_file(path, where);
+  return load_checkpoint_bytes(base::read_file(path, where), where, ppo);
+}
+
+template <class S>
+std::string load_checkpoint_bytes(std::string_view bytes, const std::string& where, Ppo<S>& ppo) {
   base::SectionReader in(bytes, kFormat, where);
   Restored<S> r = read_all(in, ppo);
   apply(r, ppo);
@@ -233,5 +237,7 @@ template void save_checkpoint(const std::string&, const Ppo<float>&, std::string
 template void save_checkpoint(const std::string&, const Ppo<double>&, std::string_view);
 template std::string load_checkpoint(const std::string&, Ppo<float>&);
 template std::string load_checkpoint(const std::string&, Ppo<double>&);
+template std::string load_checkpoint_bytes(std::string_view, const std::string&, Ppo<float>&);
+template std::string load_checkpoint_bytes(std::string_view, const std::string&, Ppo<double>&);
 
 }  // namespace rl

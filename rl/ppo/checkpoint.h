@@ -26,5 +26,8 @@ void save_checkpoint(const std::string& path, const Ppo<S>& ppo, std::string_vie
 // section; ppo is left untouched then.
 template <class S>
 std::string load_checkpoint(const std::string& path, Ppo<S>& ppo);
+// the same from a checkpoint's bytes; `where` names them in errors (load_checkpoint's is "checkpoint <path>")
+template <class S>
+std::string load_checkpoint_bytes(std::string_view bytes, const std::string& where, Ppo<S>& ppo);
 
 }  // namespace rl

@@ -243,6 +243,20 @@ TEST(Checkpoint, MismatchedNetworksAreNamed) {
   EXPECT_EQ(load_error(f, e), "");
 }
 
+// a shape whose numbers no run has (fuzz_checkpoint's find: the scalar size times 8 overflowed an int)
+// is described as the file holds it
+TEST(Checkpoint, AnImplausibleShapeIsNamedAsTheFileHoldsIt) {
+  TempDir dir;
+  const std::string f = dir.file("s.ckpt");
+  rl::Ppo<float> a(config(), kEnvs, kObs, kCritic, kAct);
+  rl::Rng rng(4);
+  a.init(rng);
+  rl::save_checkpoint(f, a);
+  write(f, test_support::poke(read(f), "shape", 4, int32_t(1208025092)));
+  const std::string err = load_error(f, a);
+  EXPECT_NE(err.find("section 'shape': the file holds {float9664200736, obs 5,"), std::string::npos) << err;
+}
+
 TEST(Checkpoint, FailedSaveKeepsThePreviousFile) {
   TempDir dir;
   const std::string f = dir.file("s.ckpt");
