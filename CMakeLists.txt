@@ -23,6 +23,8 @@ option(HERD_WERROR "Treat warnings as errors" OFF)
 option(HERD_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(HERD_NAN_POISON "Fill scratch memory with NaN (debug aid)" OFF)
 option(HERD_TESTS "Build the tests" ON)
+# a build of its own (clang, HERD_SIMD=off): the libFuzzer harnesses of tests/fuzz/ and nothing else
+option(HERD_FUZZ "Build only the libFuzzer harnesses (tests/fuzz/; clang, HERD_SIMD=off)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -38,7 +40,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-ffp-contract=off -Wall -Wextra)
 # GCC 12's basic-block SLP vectorizer fuses a*b +- c into vfmaddsub despite -ffp-contract=off (seen
 # in the quaternion product: the scalar float path then differs from the lanes); turn it off
-add_compile_options(-fno-tree-slp-vectorize)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-tree-slp-vectorize)
+endif()
 if(HERD_SIMD STREQUAL "avx512")
   # -mprefer-vector-width=256: GCC 12.2's SLP vectorizer at 512 bits miscompiles constant arrays with
   # a zero tail (double a[8] = {3,3,3,3,3,3,0,0} becomes eight 3s); explicit simd types stay 512-bit.
@@ -58,6 +62,15 @@ if(HERD_SANITIZE)
 endif()
 if(HERD_NAN_POISON)
   add_compile_definitions(HERD_NAN_POISON=1)
+endif()
+
+if(HERD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT HERD_SIMD STREQUAL "off" OR HERD_SANITIZE)
+    message(FATAL_ERROR "HERD_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14), -DHERD_SIMD=off and no "
+                        "HERD_SANITIZE (the harnesses bring their own sanitizers)")
+  endif()
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 # dependencies: Debian 12 packages (tools/herd.sh installs them)

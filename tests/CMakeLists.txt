@@ -52,3 +52,14 @@ add_test(NAME readme_example COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_SOURCE_DI
 add_test(NAME readme_example_detects COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/readme_example/README.md
          -DEXAMPLE=${CMAKE_SOURCE_DIR}/docs/examples/train_flat.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
 set_tests_properties(readme_example_detects PROPERTIES PASS_REGULAR_EXPRESSION "the README's block differs from")
+
+# the libFuzzer harnesses (tests/fuzz/): their clang build beside this one, then 30 s of each
+set(HERD_FUZZ_BUILD "${CMAKE_BINARY_DIR}/fuzz")
+add_test(NAME fuzz_build COMMAND ${CMAKE_COMMAND} -DACTION=build -DSOURCE=${CMAKE_SOURCE_DIR} -DBUILD=${HERD_FUZZ_BUILD}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/smoke.cmake)
+set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP herd_fuzz_build TIMEOUT 3600)
+foreach(target urdf config checkpoint dynamics_line)
+  add_test(NAME fuzz_smoke_${target} COMMAND ${CMAKE_COMMAND} -DACTION=run -DSOURCE=${CMAKE_SOURCE_DIR}
+           -DBUILD=${HERD_FUZZ_BUILD} -DTARGET=${target} -DSECONDS=30 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/smoke.cmake)
+  set_tests_properties(fuzz_smoke_${target} PROPERTIES FIXTURES_REQUIRED herd_fuzz_build TIMEOUT 300)
+endforeach()

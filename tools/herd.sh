@@ -10,11 +10,12 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${HERD_BUILD_DIR:-$root/build/release}"
 
-# Debian packages the build, the tests and the plots need
+# Debian packages the build, the tests (clang-14 and libFuzzer: tests/fuzz/) and the plots need
 packages=(build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   libsundials-dev libmujoco-dev libqhull-dev libgtest-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdnnl-dev python3-matplotlib)
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libpng-dev libdnnl-dev python3-matplotlib
+  clang-14 libfuzzer-14-dev)
 
 install_missing() {
   local missing=()
