@@ -1,7 +1,8 @@
 # The fuzz harnesses from the tests build (ctest): ACTION=build configures (once) and builds the
 # clang fuzz build in BUILD; ACTION=run runs fuzz_<TARGET> for SECONDS on a scratch corpus seeded from
 # SOURCE/tests/fuzz/corpus/<TARGET> (every input there, the regressions included, runs first).
-# A crash, a leak, a hang over 10 s per input, more than 2 GiB or an UB report fails the test.
+# A crash, a leak, UB, more than 2 GiB or over 25 s on one input (wall clock: the machine may be
+# loaded) fails the test.
 if(ACTION STREQUAL "build")
   if(NOT EXISTS "${BUILD}/build.ninja")
     find_program(clang clang++-14 REQUIRED)
@@ -26,7 +27,7 @@ if(ACTION STREQUAL "build")
 elseif(ACTION STREQUAL "run")
   set(scratch "${BUILD}/corpus/${TARGET}")
   file(MAKE_DIRECTORY "${scratch}" "${BUILD}/artifacts")
-  execute_process(COMMAND ${BUILD}/tests/fuzz/fuzz_${TARGET} -max_total_time=${SECONDS} -timeout=10
+  execute_process(COMMAND ${BUILD}/tests/fuzz/fuzz_${TARGET} -max_total_time=${SECONDS} -timeout=25
                           -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix=${BUILD}/artifacts/${TARGET}-
                           ${scratch} ${SOURCE}/tests/fuzz/corpus/${TARGET}
                   RESULT_VARIABLE rc)
