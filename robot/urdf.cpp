@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -193,8 +194,38 @@ struct Parsed {
   urdf::ModelInterfaceSharedPtr urdf;
 };
 
+// XML without an encoding declaration is UTF-8; tinyxml reads bytes that are not as single
+// characters, which an encoding declaration (write_urdf's) would then read otherwise
+void check_utf8(const std::string& xml, const std::string& src) {
+  int line = 1;
+  for (size_t i = 0; i < xml.size();) {
+    const auto b = static_cast<unsigned char>(xml[i]);
+    if (b == '\n') ++line;
+    // the sequence's length and the range of its second byte (RFC 3629: no overlongs, no surrogates)
+    size_t n = 1;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (b >= 0xC2 && b <= 0xDF) n = 2;
+    else if (b >= 0xE0 && b <= 0xEF) n = 3, lo = b == 0xE0 ? 0xA0 : 0x80, hi = b == 0xED ? 0x9F : 0xBF;
+    else if (b >= 0xF0 && b <= 0xF4) n = 4, lo = b == 0xF0 ? 0x90 : 0x80, hi = b == 0xF4 ? 0x8F : 0xBF;
+    else if (b >= 0x80) n = 0;
+    bool ok = n != 0 && i + n <= xml.size();
+    for (size_t k = 1; ok && k < n; ++k) {
+      const auto c = static_cast<unsigned char>(xml[i + k]);
+      ok = k == 1 ? (c >= lo && c <= hi) : (c >= 0x80 && c <= 0xBF);
+    }
+    if (!ok) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", b);
+      throw UrdfError(src + ":" + std::to_string(line) + ": byte " + hex + " at offset " + std::to_string(i) +
+                      " is not UTF-8 (a URDF is XML in UTF-8)");
+    }
+    i += n;
+  }
+}
+
 // the scan: file order, line numbers, NaN/Inf and tree checks before urdfdom sees the text
 Parsed parse(const std::string& xml, const std::string& src) {
+  check_utf8(xml, src);
   Parsed p;
   std::vector<XmlElement> els;
   std::string scan_error;

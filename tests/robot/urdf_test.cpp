@@ -378,6 +378,23 @@ TEST(UrdfErrors, AWordThatIsNotANumber) {
   EXPECT_NE(e.find("bad.urdf:2: <mass> of link 'base': value=\"abc\": 'abc' is not a number"), std::string::npos) << e;
 }
 
+// a byte that is not UTF-8 (fuzz_urdf's find: tinyxml took name="t\xd6" as two characters, and the
+// file write_urdf made of it, declared UTF-8, did not load); UTF-8 names load and write back
+TEST(UrdfErrors, BytesThatAreNotUtf8AreRefused) {
+  const std::string inertia = "<inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                              "iyz=\"0\" izz=\"1\"/></inertial>";
+  auto urdf_named = [&](const std::string& name) {
+    return "<robot name=\"" + name + "\"><link name=\"base\">" + inertia + "</link></robot>";
+  };
+  const std::string e = error_of(urdf_named("t\xd6"));
+  EXPECT_NE(e.find("bad.urdf:1: byte 0xd6 at offset 14 is not UTF-8"), std::string::npos) << e;
+  for (const char* bad : {"\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80", "\xe2\x82"})
+    EXPECT_NE(error_of(urdf_named(bad)).find("is not UTF-8"), std::string::npos) << bad;
+  const sim::Model m = robot::load_urdf_string(urdf_named("t\xc3\xb6\xe2\x82\xac\xf0\x9f\x90\x95"), "t.urdf");
+  EXPECT_EQ(m.name, "t\xc3\xb6\xe2\x82\xac\xf0\x9f\x90\x95");
+  EXPECT_EQ(robot::load_urdf_string(robot::write_urdf(m), "written.urdf").name, m.name);
+}
+
 // 50,000 nested elements overflow tinyxml's recursion: refused by the linear scan first
 TEST(UrdfErrors, DeepNestingIsRefusedBeforeParsing) {
   std::string deep;
