@@ -20,8 +20,12 @@ void require(bool ok, const char* field, double value, const char* rule) {
 }  // namespace
 
 void check_sim_params(const SimParams& sp) {
+  static_assert(kMaxSolverIterations == 10000 && kMaxBodySlots == 256, "the rules below name the bounds");
   require(std::isfinite(sp.dt) && sp.dt > 0.0, "dt", sp.dt, "must be positive and finite");
-  require(sp.solver.iterations >= 1, "solver.iterations", sp.solver.iterations, "must be >= 1");
+  // upper bounds far above any use (defaults 30 and 8): 1e8 iterations ran until killed, 1e8 slots
+  // exhausted the memory
+  require(sp.solver.iterations >= 1 && sp.solver.iterations <= kMaxSolverIterations, "solver.iterations",
+          sp.solver.iterations, "must be 1 to 10000");
   require(sp.solver.erp >= 0.0 && sp.solver.erp <= 1.0, "solver.erp", sp.solver.erp, "must be in [0, 1]");
   require(std::isfinite(sp.solver.slop) && sp.solver.slop >= 0.0, "solver.slop", sp.solver.slop, "must be >= 0");
   require(std::isfinite(sp.contact.margin) && sp.contact.margin >= 0.0, "contact.margin", sp.contact.margin,
@@ -30,7 +34,8 @@ void check_sim_params(const SimParams& sp) {
           sp.contact.speculative_time, "must be >= 0");
   require(std::isfinite(sp.contact.max_margin) && sp.contact.max_margin >= sp.contact.margin, "contact.max_margin",
           sp.contact.max_margin, "must be >= contact.margin");
-  require(sp.contact.body_slots >= 0, "contact.body_slots", sp.contact.body_slots, "must be >= 0");
+  require(sp.contact.body_slots >= 0 && sp.contact.body_slots <= kMaxBodySlots, "contact.body_slots",
+          sp.contact.body_slots, "must be 0 to 256");
   static_assert(kMaxSphereContacts == 4, "the rule below names the bound");
   require(sp.contact.sphere_contacts >= 1 && sp.contact.sphere_contacts <= kMaxSphereContacts, "contact.sphere_contacts",
           sp.contact.sphere_contacts, "must be 1 to 4");

@@ -31,6 +31,10 @@ struct SimParams {
                                       // gains kp, kd come from Params (per env), not from here
 };
 
+// the largest solver.iterations and contact.body_slots check_sim_params accepts
+inline constexpr int kMaxSolverIterations = 10000;
+inline constexpr int kMaxBodySlots = 256;
+
 // throws std::invalid_argument naming the field and value when a SimParams entry is out of range
 void check_sim_params(const SimParams& sp);
 

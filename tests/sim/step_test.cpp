@@ -62,6 +62,8 @@ TEST(Step, SimParamsDefaultsAndChecks) {
   bad([](sim::SimParams& p) { p.dt = 0.0; }, "dt");
   bad([](sim::SimParams& p) { p.dt = std::nan(""); }, "dt");
   bad([](sim::SimParams& p) { p.solver.iterations = 0; }, "solver.iterations");
+  bad([](sim::SimParams& p) { p.solver.iterations = 100000000; }, "solver.iterations = 100000000.000000 (must be 1 to 10000)");
+  bad([](sim::SimParams& p) { p.contact.body_slots = 100000000; }, "contact.body_slots = 100000000.000000 (must be 0 to 256)");
   bad([](sim::SimParams& p) { p.solver.erp = 1.5; }, "solver.erp");
   bad([](sim::SimParams& p) { p.solver.slop = -1e-3; }, "solver.slop");
   bad([](sim::SimParams& p) { p.contact.margin = -0.1; }, "contact.margin");

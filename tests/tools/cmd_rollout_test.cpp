@@ -67,6 +67,13 @@ TEST(CmdRollout, OverridesApplyAndUnknownKeyIsNamed) {
   const HerdRun range = herd("rollout --terrain flat --envs 1 --seconds 0.04 solver.iterations=0");
   EXPECT_NE(range.status, 0);
   EXPECT_NE(range.out.find("solver.iterations"), std::string::npos) << range.out;
+  // the hang and out-of-memory overrides (on main: killed after the time limit)
+  for (const char* kv : {"solver.iterations=100000000", "contact.body_slots=100000000"}) {
+    const HerdRun big = test_support::herd_limited(std::string("rollout --terrain flat --envs 1 --seconds 0.04 ") + kv, 120, 4000);
+    EXPECT_NE(big.status, 0) << kv;
+    EXPECT_NE(big.out.find(std::string(kv).substr(0, std::string(kv).find('=')) + " = 100000000.000000 (must be"),
+              std::string::npos) << big.out;
+  }
   const HerdRun action = herd("rollout --terrain flat --envs 1 --seconds 0.04 --action dance");
   EXPECT_NE(action.status, 0);
   EXPECT_NE(action.out.find("dance"), std::string::npos) << action.out;
