@@ -94,6 +94,7 @@ void get_normalizer(base::Section& r, const std::optional<EmpiricalNormalizer<S>
     r.fail(std::string(which) + " normalizer of dimension " + std::to_string(dim) + ", this run has " +
            std::to_string(target->dim()));
   out.count = r.get<int64_t>();
+  if (out.count < 0) r.fail(std::string(which) + " normalizer count " + std::to_string(out.count) + " is negative");
   out.mean.resize(dim);
   out.var.resize(dim);
   r.get_array(out.mean.data(), size_t(dim));

@@ -257,6 +257,25 @@ TEST(Checkpoint, AnImplausibleShapeIsNamedAsTheFileHoldsIt) {
   EXPECT_NE(err.find("section 'shape': the file holds {float9664200736, obs 5,"), std::string::npos) << err;
 }
 
+// a negative normalizer count (fuzz_checkpoint's find: set_state threw std::invalid_argument after
+// the parameters were already restored) is refused naming the section, the PPO untouched
+TEST(Checkpoint, ANegativeNormalizerCountIsRefused) {
+  TempDir dir;
+  const std::string f = dir.file("c.ckpt");
+  rl::Ppo<float> a(config(), kEnvs, kObs, kCritic, kAct);
+  rl::Rng rng(5);
+  a.init(rng);
+  train(a, rng);
+  rl::save_checkpoint(f, a);
+  write(f, test_support::poke(read(f), "normalizer", 1 + 4, int64_t(-4755801206503243772)));
+  rl::Ppo<float> b(config(), kEnvs, kObs, kCritic, kAct);
+  const std::vector<float> before = params(b);
+  const std::string err = load_error(f, b);
+  EXPECT_NE(err.find("section 'normalizer': observation normalizer count -4755801206503243772 is negative"),
+            std::string::npos) << err;
+  EXPECT_EQ(params(b), before);
+}
+
 TEST(Checkpoint, FailedSaveKeepsThePreviousFile) {
   TempDir dir;
   const std::string f = dir.file("s.ckpt");
