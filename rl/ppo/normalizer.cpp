@@ -67,7 +67,8 @@ void EmpiricalNormalizer<S>::set_state(int64_t count, const VecX<S>& mean, const
   count_ = count;
   mean_ = mean;
   var_ = var;
-  std_ = var_.cwiseSqrt();
+  // the same std::sqrt as update(), so that a loaded std is the saved one bit for bit
+  for (Eigen::Index i = 0; i < var_.size(); ++i) std_[i] = std::sqrt(var_[i]);
 }
 
 template class EmpiricalNormalizer<float>;
