@@ -27,6 +27,7 @@ env:
   penalty_scale_rate: 0.99  # docs/recipe.md#cost-curriculum
   curriculum_signal: tracking  # docs/recipe.md#curriculum-signal
   foot_clearance_swing: true  # docs/recipe.md#foot-clearance
+  foot_clearance_std: 0.005  # docs/recipe.md#foot-clearance
   rewards:
     flat_orientation_l2: 5.0  # docs/recipe.md#flat-orientation
     feet_air_time: 4.0  # docs/recipe.md#air-time-weight
