@@ -1,15 +1,19 @@
 // herd rollout: N robots dropped at the stand pose on one terrain, stepped by Herd's physics step
 // (rl/runner/rollout.h, the code path training uses), one JSON line of aggregates per policy step;
 // --video records one of them as an MP4 (videos/rollout/ unless --video_dir).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "base/memory.h"
 #include "rl/runner/rollout.h"
 #include "robot/anymal_d.h"
 #include "terrain/layout.h"
@@ -57,6 +61,13 @@ void run(const Options& o) {
     r.seconds = o.video_length * c.decimation * c.sim.dt;
   }
   const sim::Model m = robot::load_anymal_d();
+  // --envs against the memory this process may still take, before the envs are allocated
+  if (const std::optional<double> avail = base::available_memory()) {
+    const double need = rl::RolloutEnvs::bytes_per_env(m, c) * o.envs;
+    if (need > *avail)
+      throw std::invalid_argument(fmt::format("--envs {}: needs about {} MB, more than the {} MB available (MemAvailable, ulimit -v)",
+                                              o.envs, std::llround(need / 1e6), std::llround(*avail / 1e6)));
+  }
   const terrain::TerrainSet set(terrain::LayoutParams{}, {r.key}, o.seed);
   std::unique_ptr<tools::VideoRecorder> video;
   const int video_env = o.env >= 0 ? o.env : 0;

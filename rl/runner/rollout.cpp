@@ -99,6 +99,13 @@ void apply_override(RolloutConfig& c, const std::string& kv) {
   check_rollout_config(c);
 }
 
+double RolloutEnvs::bytes_per_env(const sim::Model& m, const RolloutConfig& c) {
+  const sim::ContactLayout lay(m, c.sim.contact);
+  const sim::State<float> one(m, lay);
+  // three heap blocks (about 16 bytes of allocator header each) and three flags
+  return double(sizeof(one)) + sizeof(float) * double(one.q.size() + one.v.size() + one.impulse.size() + m.njnt) + 3 * 16.0 + 3.0;
+}
+
 RolloutEnvs::RolloutEnvs(const sim::Model& m, const RolloutConfig& c, const sim::Heightfield& hf, int n)
     : m_(m),
       c_(c),

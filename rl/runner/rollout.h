@@ -72,6 +72,10 @@ class RolloutEnvs {
   // n envs on field hf (kept by reference: it must outlive this)
   RolloutEnvs(const sim::Model& m, const RolloutConfig& c, const sim::Heightfield& hf, int n);
 
+  // the bytes one env of a rollout holds (its State, flags and action), to refuse a count that
+  // cannot fit before anything is allocated
+  static double bytes_per_env(const sim::Model& m, const RolloutConfig& c);
+
   int size() const { return int(state_.size()); }
   const sim::Model& model() const { return m_; }
   const RolloutConfig& config() const { return c_; }

@@ -17,6 +17,7 @@
 
 #include "base/finite.h"
 #include "base/format.h"
+#include "base/memory.h"
 #include "base/sections.h"
 #include "curriculum/report.h"
 #include "rl/ppo/checkpoint.h"
@@ -76,18 +77,6 @@ std::unique_ptr<rl::Ppo<float>> load_policy(const TrainConfig& cfg, int num_envs
 
 namespace {
 
-// MemAvailable of /proc/meminfo in bytes (nullopt where it cannot be read)
-std::optional<double> available_memory() {
-  std::ifstream in("/proc/meminfo");
-  for (std::string key; in >> key;) {
-    double kb = 0;
-    in >> kb;
-    if (key == "MemAvailable:") return kb * 1024.0;
-    in.ignore(1 << 10, '\n');
-  }
-  return std::nullopt;
-}
-
 // num_envs x an estimate of the bytes per env against the memory available, before anything large
 // is allocated: PPO's storage and minibatch from the config, 40 KiB for the env (measured: `--task
 // flat` at 0 iterations held 48.8 KB more per env from 256 to 8448 envs, 9 KB of it PPO's storage)
@@ -99,10 +88,10 @@ void check_memory(const TrainConfig& c) {
   const double copies = c.ppo.symmetry.use_data_augmentation ? 2 : 1;
   const double per_env = 40 * 1024.0 + 4 * T * (nobs + 3 * na + 7) +
                          4 * copies * std::ceil(T / c.ppo.num_mini_batches) * (nobs + 3 * na + 5 + 3 * hidden);
-  const std::optional<double> avail = available_memory();
+  const std::optional<double> avail = base::available_memory();
   if (avail && per_env * c.num_envs > *avail)
     throw std::invalid_argument(fmt::format(
-        "config key 'num_envs' = {}: needs about {} MB ({} KB per env), more than the {} MB available (MemAvailable)",
+        "config key 'num_envs' = {}: needs about {} MB ({} KB per env), more than the {} MB available (MemAvailable, ulimit -v)",
         c.num_envs, std::llround(per_env * c.num_envs / 1e6), std::llround(per_env / 1e3), std::llround(*avail / 1e6)));
 }
 

@@ -68,6 +68,11 @@ TEST(CmdRollout, OverridesApplyAndUnknownKeyIsNamed) {
   const HerdRun range = herd("rollout --terrain flat --envs 1 --seconds 0.04 solver.iterations=0");
   EXPECT_NE(range.status, 0);
   EXPECT_NE(range.out.find("solver.iterations"), std::string::npos) << range.out;
+  // more envs than the memory allowed (ulimit -v 4000 MB): an error naming --envs before they are allocated
+  const HerdRun many = test_support::herd_limited("rollout --terrain flat --envs 100000000 --seconds 0.04", 120, 4000);
+  EXPECT_NE(many.status, 0);
+  EXPECT_NE(many.out.find("--envs 100000000: needs about"), std::string::npos) << many.out;
+  EXPECT_EQ(many.out.find("bad_alloc"), std::string::npos) << many.out;
   // the hang and out-of-memory overrides (on main: killed after the time limit)
   for (const char* kv : {"solver.iterations=100000000", "contact.body_slots=100000000"}) {
     const HerdRun big = test_support::herd_limited(std::string("rollout --terrain flat --envs 1 --seconds 0.04 ") + kv, 120, 4000);
