@@ -365,14 +365,24 @@ size_t Trainer::check_ranks_agree() {
   return mine.size();
 }
 
-std::string Trainer::rank_state() const {
-  base::SectionWriter w(base::SectionFormat{"HERDRKS\n", 1, "a rank's envs"});
+void Trainer::put_env_sections(base::SectionWriter& w) const {
   w.begin("env");
   w.put_string(env_->save_state());
   w.begin("gae_scores");
   w.put_string(gae_scores_->save_state());
   w.begin("stage_log");
   w.put_string(stage_log_->save_state());
+}
+
+void Trainer::load_env_sections(const std::string& env, const std::string& gae, const std::string& stage) {
+  env_->load_state(env);
+  gae_scores_->load_state(gae);
+  stage_log_->load_state(stage);
+}
+
+std::string Trainer::rank_state() const {
+  base::SectionWriter w(base::SectionFormat{"HERDRKS\n", 1, "a rank's envs"});
+  put_env_sections(w);
   return w.finish();
 }
 
@@ -403,12 +413,7 @@ void Trainer::save(const std::string& path) const {
   w.begin("episodes");
   w.put_vector(std::vector<double>(rew_buffer_.begin(), rew_buffer_.end()));
   w.put_vector(std::vector<double>(len_buffer_.begin(), len_buffer_.end()));
-  w.begin("env");
-  w.put_string(env_->save_state());
-  w.begin("gae_scores");
-  w.put_string(gae_scores_->save_state());
-  w.begin("stage_log");
-  w.put_string(stage_log_->save_state());
+  put_env_sections(w);
   if (comm_) {
     w.begin("ranks");
     w.put(uint32_t(ranks()));
@@ -427,9 +432,7 @@ void Trainer::load_rank_state(const std::string& blob) {
   };
   const std::string env = string_of("env"), gae = string_of("gae_scores"), stage = string_of("stage_log");
   r.finish();
-  env_->load_state(env);
-  gae_scores_->load_state(gae);
-  stage_log_->load_state(stage);
+  load_env_sections(env, gae, stage);
 }
 
 void Trainer::load(const std::string& path) {
@@ -476,13 +479,10 @@ void Trainer::load(const std::string& path) {
           "in the checkpoint; another rank count would be other envs)", saved_ranks, saved_ranks == 1 ? "" : "s",
           ranks(), ranks() == 1 ? "" : "s",
           saved_ranks == 1 ? std::string("herd train without mpirun") : fmt::format("mpirun -np {}", saved_ranks)));
-    if (rank() == 0) {
-      env_->load_state(env);
-      gae_scores_->load_state(gae);
-      stage_log_->load_state(stage);
-    } else {
+    if (rank() == 0)
+      load_env_sections(env, gae, stage);
+    else
       load_rank_state(mine);
-    }
     rew_buffer_.assign(rew.begin(), rew.end());
     len_buffer_.assign(len.begin(), len.end());
   } catch (const RanksAgreedError& e) {

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "base/comm.h"
+#include "base/sections.h"
 #include "base/thread_pool.h"
 #include "curriculum/curriculum.h"
 #include "rl/locomotion.h"
@@ -123,7 +124,10 @@ class Trainer {
     double gae = 0.0;
   };
   void share_episodes();          // local_episodes_ of every rank, in (step, global env) order, into episodes_
-  std::string rank_state() const; // this rank's envs: env, gae_scores and stage_log states
+  // this rank's envs: the env, gae_scores and stage_log states (put_env_sections) in a blob
+  std::string rank_state() const;
+  void put_env_sections(base::SectionWriter& w) const;
+  void load_env_sections(const std::string& env, const std::string& gae, const std::string& stage);
   void load_rank_state(const std::string& blob);
   // what every rank holds the same (check_ranks_agree): named byte strings
   std::vector<std::pair<std::string, std::string>> shared_state() const;

@@ -14,6 +14,7 @@
 #include "rl/locomotion_physics.h"
 #include "robot/anymal_d.h"
 #include "sim/collision.h"
+#include "tests/support/geom_samples.h"
 #include "tests/support/sections_edit.h"
 
 namespace {
@@ -373,8 +374,9 @@ TEST(Locomotion, FullWeightRewardDoesNotDependOnThePenaltyScale) {
     for (int s = 0; s < 25; ++s) {
       env.step(a.data());
       // at k = 1 PPO's float reward is the full-weight one rounded
-      if (k == 1.0)
+      if (k == 1.0) {
         for (int e = 0; e < 4; ++e) EXPECT_EQ(float(env.full_weight_rewards()[e]), env.rewards()[e]);
+      }
       for (const rl::EpisodeRecord& r : env.finished()) out.push_back(r);
     }
     return out;
@@ -537,24 +539,7 @@ double lowest_clearance(const sim::Model& m, const sim::Heightfield& hf, const f
   for (int g = 0; g < m.ngeom; ++g) {
     if (body >= 0 && m.geom_body[g] != body) continue;
     const sim::Pose<double> X = sim::geom_pose(m, k, g);
-    const sim::Vec3d& e = m.geom_size[g];
-    std::vector<sim::Vec3<double>> pts;
-    if (m.geom_type[g] == sim::GeomType::Box) {
-      for (int a = -1; a <= 1; ++a)
-        for (int b = -1; b <= 1; ++b)
-          for (int c = -1; c <= 1; ++c) pts.push_back({a * e[0], b * e[1], c * e[2]});
-    } else if (m.geom_type[g] == sim::GeomType::Cylinder) {
-      for (int side = -1; side <= 1; side += 2) {
-        pts.push_back({0.0, 0.0, side * e[1]});
-        for (int i = 0; i < 16; ++i) pts.push_back({e[0] * std::cos(i * M_PI / 8), e[0] * std::sin(i * M_PI / 8), side * e[1]});
-      }
-    } else {
-      for (int i = 0; i <= 6; ++i)
-        for (int j = 0; j < 14; ++j) {
-          const double th = M_PI * i / 6, ph = 2 * M_PI * j / 14;
-          pts.push_back({e[0] * std::sin(th) * std::cos(ph), e[0] * std::sin(th) * std::sin(ph), e[0] * std::cos(th)});
-        }
-    }
+    const std::vector<sim::Vec3<double>> pts = test_support::geom_sample_points(m, g);
     for (const auto& p : pts) {
       const sim::Vec3<double> w = X.R * p + X.p;
       lowest = std::min(lowest, w.z - double(hf.height(w.x, w.y)));
@@ -687,7 +672,9 @@ TEST(LocomotionRough, BaseContactTerminatesAtTheFirstStepAboveTheThreshold) {
           EXPECT_FALSE(env.time_outs()[r.env]);
         }
         for (int e = 0; e < n; ++e) {
-          if (ended[e] == -1) EXPECT_FALSE(env.dones()[e]);
+          if (ended[e] == -1) {
+            EXPECT_FALSE(env.dones()[e]);
+          }
         }
       }
       for (int e = 0; e < n; ++e) {

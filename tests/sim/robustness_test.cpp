@@ -15,6 +15,7 @@
 #include "sim/collision.h"
 #include "sim/kinematics.h"
 #include "terrain/layout.h"
+#include "tests/support/geom_samples.h"
 
 namespace {
 
@@ -39,9 +40,8 @@ const terrain::TerrainSet& terrains() {
   return set;
 }
 
-// an independent check of base contact: sample points of the base's boxes (corners, face and edge
-// midpoints) and cylinders (two rims of 16 points and the centres); true when one is below the
-// terrain surface by more than tol
+// an independent check of base contact: sample points of the base's geoms
+// (test_support::geom_sample_points); true when one is below the terrain surface by more than tol
 bool base_below_surface(const sim::Heightfield& hf, const sim::State<float>& s, double tol) {
   const sim::Model& m = anymal();
   sim::Kinematics<double> k(m);
@@ -50,21 +50,7 @@ bool base_below_surface(const sim::Heightfield& hf, const sim::State<float>& s, 
   for (int g = 0; g < m.ngeom; ++g) {
     if (m.geom_body[g] != 0) continue;
     const sim::Pose<double> X = sim::geom_pose(m, k, g);
-    const sim::Vec3d& e = m.geom_size[g];
-    std::vector<sim::Vec3<double>> pts;
-    if (m.geom_type[g] == sim::GeomType::Box) {
-      for (int a = -1; a <= 1; ++a)
-        for (int b = -1; b <= 1; ++b)
-          for (int c = -1; c <= 1; ++c) pts.push_back({a * e[0], b * e[1], c * e[2]});
-    } else if (m.geom_type[g] == sim::GeomType::Cylinder) {
-      for (int side = -1; side <= 1; side += 2) {
-        pts.push_back({0.0, 0.0, side * e[1]});
-        for (int i = 0; i < 16; ++i)
-          pts.push_back({e[0] * std::cos(i * M_PI / 8), e[0] * std::sin(i * M_PI / 8), side * e[1]});
-      }
-    } else {
-      pts.push_back({0.0, 0.0, -e[0]});  // a sphere's lowest point (world -z after rotation: approx.)
-    }
+    const std::vector<sim::Vec3<double>> pts = test_support::geom_sample_points(m, g);
     for (const auto& p : pts) {
       const sim::Vec3<double> w = X.R * p + X.p;
       if (w.z < hf.height(w.x, w.y) - tol) return true;

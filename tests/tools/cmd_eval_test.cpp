@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/csv.h"
 #include "tests/support/herd_run.h"
 
 namespace fs = std::filesystem;
@@ -23,19 +24,7 @@ namespace {
 using Result = test_support::HerdRun;
 Result run(const std::string& args) { return test_support::herd(args); }
 
-// a CSV line split at the commas outside quotes
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> v;
-  std::string cur;
-  bool quoted = false;
-  for (char c : s) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) v.push_back(cur), cur.clear();
-    else cur += c;
-  }
-  v.push_back(cur);
-  return v;
-}
+using test_support::split_csv;
 
 // an eval CSV: the header's column index by name and the rows
 struct Csv {
@@ -54,8 +43,8 @@ Csv read_csv(const fs::path& p) {
   Csv c;
   std::ifstream f(p);
   std::string line;
-  if (std::getline(f, line)) c.header = split(line);
-  while (std::getline(f, line)) c.rows.push_back(split(line));
+  if (std::getline(f, line)) c.header = split_csv(line);
+  while (std::getline(f, line)) c.rows.push_back(split_csv(line));
   return c;
 }
 

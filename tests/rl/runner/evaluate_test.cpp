@@ -15,22 +15,12 @@
 #include "rl/runner/run_folder.h"
 #include "rl/runner/train_loop.h"
 #include "terrain/generators.h"
+#include "tests/support/csv.h"
 #include "tests/support/tiny_run.h"
 
 namespace {
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> v;
-  std::string cur;
-  bool quoted = false;
-  for (char c : s) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) v.push_back(cur), cur.clear();
-    else cur += c;
-  }
-  v.push_back(cur);
-  return v;
-}
+using test_support::split_csv;
 
 TEST(Evaluate, TaskList) {
   EXPECT_EQ(rl::parse_task_list("all", 3), (std::vector<int>{0, 1, 2}));
@@ -68,7 +58,7 @@ TEST(Evaluate, TinyRunCsvAndJson) {
   std::getline(csv, line);
   EXPECT_EQ(line, "task,name,vx_lo,vx_hi,episodes,epte_sp_vx,epte_sp_wz,survival,mean_alive_steps,mean_reward,episode_success_rate,success");
   std::vector<std::vector<std::string>> rows;
-  while (std::getline(csv, line)) rows.push_back(split(line));
+  while (std::getline(csv, line)) rows.push_back(split_csv(line));
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0][0], "3");
   EXPECT_EQ(rows[0][1], "vx[3.0,4.0]");
