@@ -9,13 +9,14 @@
 //   2.5 m of stairs, which makes "ascending" and "descending" the same task after one tile.
 // - Worlds: each env is its own world (SPEC 2: no robot-robot collisions), so every env of a task
 //   spawns on the same field: 21 fields in all (flat, and 5 types x 4 levels), whatever the number
-//   of envs. Pyramid fields spawn on their platform (uniform within it, 0.5 m inside its edge);
+//   of envs. Pyramid fields spawn on their platform (uniform within it, 1.0 m inside its edge:
+//   stairs within 0.5 m of the centre, slopes at the centre of their 2 m platform);
 //   rough fields spawn uniformly in a 16 m square so that robots do not all meet the same bumps;
 //   flat spawns at the origin.
 // - Memory (0.1 m resolution, float heights + min/max pyramid of 2/3 the heights' size):
-//   half size 64 m (flat), 64.5 m (slopes), 65 m (stairs) -> 1281^2 .. 1301^2 vertices =
-//   6.6-6.8 MB of heights + 4.3-4.5 MB of pyramid = 10.9-11.3 MB per field; rough: half size
-//   72 m -> 1441^2 = 8.3 MB + 5.5 MB = 13.8 MB. All 21 fields: 245 MB (measured,
+//   half size 64 m (flat, slopes), 64.5 m (stairs) -> 1281^2 .. 1291^2 vertices = 6.6-6.7 MB
+//   of heights + 4.3-4.4 MB of pyramid = 10.9-11.1 MB per field; rough: half size 72 m ->
+//   1441^2 = 8.3 MB + 5.5 MB = 13.8 MB. All 21 fields: 243 MB (herd terrain's memory figure,
 //   TerrainSet::memory_bytes()). Experiment B (6 fields at level 2) ~70 MB.
 // - Cache: an env touches a few kB around its base per step (the 2.4 x 1.0 m scan, four feet);
 //   the fields as a whole do not fit in cache either way, the working set per env does.
@@ -43,7 +44,9 @@ struct LayoutParams {
   double reach = 60.0;          // m a robot can walk in one episode: 3 m/s x 20 s
   double margin = 4.0;          // m beyond reach: scan half-diagonal (1.3 m), body, pushes
   double rough_spawn_half = 8.0;        // rough spawns: uniform in a square of this half size, m
-  double platform_spawn_inset = 0.5;    // pyramid spawns stay this far inside the platform edge, m
+  // pyramid spawns stay this far inside the platform edge, m: 1.0 keeps every foot of ANYmal D (up to
+  // about 0.5 m from the base centre at any yaw) on a stairs platform (IsaacLab: +-0.5 m on 3 m)
+  double platform_spawn_inset = 1.0;
 };
 
 struct Spawn {

@@ -548,6 +548,31 @@ double lowest_clearance(const sim::Model& m, const sim::Heightfield& hf, const f
   return lowest;
 }
 
+// the distance from c to the field's surface, sampled every 2.5 mm within 5 cm of c's x-y
+double distance_to_surface(const sim::Heightfield& hf, const sim::Vec3<double>& c) {
+  double best = 1e9;
+  for (int i = -20; i <= 20; ++i)
+    for (int j = -20; j <= 20; ++j) {
+      const double x = c.x + 0.0025 * i, y = c.y + 0.0025 * j, z = hf.height(x, y);
+      best = std::min(best, std::sqrt((x - c.x) * (x - c.x) + (y - c.y) * (y - c.y) + (z - c.z) * (z - c.z)));
+    }
+  return best;
+}
+
+// the four foot spheres' centres of env
+std::array<sim::Vec3<double>, 4> foot_centres(const rl::Locomotion& env, int e) {
+  const sim::Model& m = rough().model;
+  sim::Kinematics<double> k(m);
+  std::vector<double> q(env.q(e), env.q(e) + m.nq), v(m.nv, 0.0);
+  return rl::foot_motion(m, robot::anymal_d_foot_geoms(m), k, q.data(), v.data()).centre;
+}
+
+// base height above the ground under its centre
+double height_above_ground(const rl::Locomotion& env, int e) {
+  const float* q = env.q(e);
+  return q[2] - double(env.field(e).height(q[0], q[1]));
+}
+
 // spawned on any terrain at level 3 (random yaw, rough spawns anywhere in their square), no part
 // of the robot is inside the ground
 TEST(LocomotionRough, RobotsSpawnAboveTheSurface) {
@@ -564,6 +589,41 @@ TEST(LocomotionRough, RobotsSpawnAboveTheSurface) {
       lowest = std::min(lowest, c);
     }
     EXPECT_LT(lowest, 0.2);  // and not dropped from high above
+  }
+}
+
+// zero actions on any terrain at level 3 for 2 s with the rough tasks' gains (exp_b_terrains): no
+// termination, the base at a stand height above the ground under it, no foot inside the ground (its
+// centre at least a foot radius less 1 cm from the surface) and at least three feet resting on it
+// (within 1 cm of a foot radius; with the joints held at the default pose the fourth may hang over a
+// dip of rough ground)
+TEST(LocomotionRough, ZeroActionsStandOnAtLeastThreeFeet) {
+  rl::LocomotionConfig c;  // noise, pushes (not before 10 s), added mass on
+  c.kp = 300.0, c.kd = 5.0;
+  c.randomization.friction_lo = 0.6;
+  const double r = robot::anymal_d_foot_radius;
+  for (const terrain::TerrainKey key : rough().keys) {
+    SCOPED_TRACE(terrain::terrain_type_name(key.type));
+    Tasks src({task_on(key)});
+    rl::Locomotion env(c, rough().model, rough().terrain, 16, 2, src, 2);
+    env.reset();
+    std::vector<float> a(12 * 16, 0.0f);
+    for (int k = 0; k < 100; ++k) {
+      env.step(a.data());
+      for (int e = 0; e < 16; ++e) ASSERT_FALSE(env.dones()[e]) << "env " << e << " step " << k;
+    }
+    for (int e = 0; e < 16; ++e) {
+      EXPECT_GT(height_above_ground(env, e), 0.4) << e;
+      EXPECT_LT(height_above_ground(env, e), 0.65) << e;
+      const auto feet = foot_centres(env, e);
+      int resting = 0;
+      for (int f = 0; f < 4; ++f) {
+        const double d = distance_to_surface(env.field(e), feet[f]);
+        EXPECT_GT(d, r - 0.01) << "env " << e << " foot " << f;
+        resting += std::abs(d - r) < 0.01;
+      }
+      EXPECT_GE(resting, 3) << "env " << e;
+    }
   }
 }
 

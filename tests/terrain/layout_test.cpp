@@ -68,8 +68,8 @@ TEST(TerrainLayout, Spawns) {
       }
     }
   }
-  EXPECT_EQ(set.spawn_half_extent({TerrainType::StairsUp, 0}), 1.0);
-  EXPECT_EQ(set.spawn_half_extent({TerrainType::SlopeDown, 0}), 0.5);
+  EXPECT_EQ(set.spawn_half_extent({TerrainType::StairsUp, 0}), 0.5);
+  EXPECT_EQ(set.spawn_half_extent({TerrainType::SlopeDown, 0}), 0.0);
   EXPECT_EQ(set.spawn_half_extent({TerrainType::Rough, 0}), 8.0);
 }
 
