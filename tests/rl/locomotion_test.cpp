@@ -124,6 +124,17 @@ TEST(Locomotion, TimeOutEndsTheEpisodeWithItsFlag) {
   EXPECT_NEAR(sum, r.reward, 1e-9);  // the same sum in another order
 }
 
+// steps every env of env `steps` policy steps with zero actions; a fatal failure names the first env
+// and step that ended an episode
+void step_zero_actions_without_ends(rl::Locomotion& env, int steps) {
+  const int n = env.num_envs();
+  std::vector<float> a(size_t(12) * n, 0.0f);
+  for (int k = 0; k < steps; ++k) {
+    env.step(a.data());
+    for (int e = 0; e < n; ++e) ASSERT_FALSE(env.dones()[e]) << "env " << e << " step " << k;
+  }
+}
+
 TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
   // the spawn (0.6 m, default pose) settles onto the feet: no base contact, no termination in 2 s,
   // the base at the stand height. Friction from 0.6: at mu 0.5 (the range's low end) the zero-action
@@ -133,11 +144,7 @@ TEST(Locomotion, ZeroActionsStandWithoutTerminations) {
   Tasks src({task(0.0, 2.0)});
   rl::Locomotion env(c, world().model, world().terrain, 8, 2, src, 2);
   env.reset();
-  std::vector<float> a(12 * 8, 0.0f);
-  for (int k = 0; k < 100; ++k) {
-    env.step(a.data());
-    for (int e = 0; e < 8; ++e) ASSERT_FALSE(env.dones()[e]) << "env " << e << " step " << k;
-  }
+  ASSERT_NO_FATAL_FAILURE(step_zero_actions_without_ends(env, 100));
   for (int e = 0; e < 8; ++e) {
     EXPECT_GT(env.base_height(e), 0.45) << e;
     EXPECT_LT(env.base_height(e), 0.6) << e;
@@ -607,11 +614,7 @@ TEST(LocomotionRough, ZeroActionsStandOnAtLeastThreeFeet) {
     Tasks src({task_on(key)});
     rl::Locomotion env(c, rough().model, rough().terrain, 16, 2, src, 2);
     env.reset();
-    std::vector<float> a(12 * 16, 0.0f);
-    for (int k = 0; k < 100; ++k) {
-      env.step(a.data());
-      for (int e = 0; e < 16; ++e) ASSERT_FALSE(env.dones()[e]) << "env " << e << " step " << k;
-    }
+    ASSERT_NO_FATAL_FAILURE(step_zero_actions_without_ends(env, 100));
     for (int e = 0; e < 16; ++e) {
       EXPECT_GT(height_above_ground(env, e), 0.4) << e;
       EXPECT_LT(height_above_ground(env, e), 0.65) << e;
